@@ -1,0 +1,38 @@
+# Two commands on a fresh clone: `make demo` and `make test`. Both set up first (idempotent).
+SHELL := /bin/bash
+VENV ?= $(CURDIR)/.venv
+BIN := $(VENV)/bin
+SCENARIO ?= scenarios/maneuver_10deg.yaml
+OUT ?= bags/demo
+PYTEST_ARGS ?=
+
+.PHONY: setup demo test lint unit integration lock clean
+
+setup:
+	@bash tools/setup.sh
+
+# The demo's output folder is replaced on every run.
+demo: setup
+	rm -rf $(OUT)
+	$(BIN)/sil run $(SCENARIO) --out $(OUT)
+
+lint: setup
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+unit: setup
+	$(BIN)/python -m pytest -m "not ros" -q $(PYTEST_ARGS)
+
+integration: setup
+	$(BIN)/python -m pytest -m ros -q $(PYTEST_ARGS)
+
+test: setup lint
+	$(BIN)/python -m pytest -q -n 2 $(PYTEST_ARGS)
+
+# Re-resolve requirements.txt into the full pinned set (needs the package registry).
+lock:
+	$(BIN)/python -m pip install -q --dry-run --ignore-installed --report build/pip-report.json -r requirements.txt
+	$(BIN)/python tools/write_lock.py build/pip-report.json requirements.lock
+
+clean:
+	rm -rf build .pytest_cache

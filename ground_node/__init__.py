@@ -1,0 +1,1 @@
+"""ground_node: operator side (validated mode commands, timelines, acknowledgements, telemetry)."""

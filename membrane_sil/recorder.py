@@ -1,0 +1,97 @@
+"""The recorder node: subscribes raw to every topic of the table and writes one MCAP bag.
+
+Runs inside the `sil` process on its own rclpy context (the run's domain), spun in a thread.
+Messages are stored as received (serialized CDR, no re-encoding), stamped with their header
+time (sim time), so the bag content does not depend on delivery timing.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+from membrane_sil import rosnode
+from membrane_sil.bag import BagWriter
+from membrane_sil.topics import RECORDER, TOPICS
+
+
+class Recorder:
+    def __init__(self, writer: BagWriter | None, domain_id: int, truth_decimation: int = 1) -> None:
+        import rclpy
+        from membrane_sil_interfaces.msg import AcsStatus, NodeReady
+        from rclpy.serialization import deserialize_message
+
+        self.writer = writer
+        self.truth_decimation = max(1, int(truth_decimation))
+        self._deserialize = deserialize_message
+        self._status_cls = AcsStatus
+        self._diag_cls = rosnode.msg_class("diagnostic_msgs/msg/DiagnosticArray")
+        self.context = rclpy.Context()
+        rclpy.init(
+            context=self.context, domain_id=domain_id, signal_handler_options=rosnode.SignalHandlerOptions.NO
+        )
+        self.node = rclpy.create_node(RECORDER, context=self.context)
+        self.executor = rosnode.SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.lock = threading.Lock()
+        self.clock_ns = 0
+        self.status: Any = None
+        self.sim_diagnostics: dict[str, str] = {}
+        self.sim_final = threading.Event()
+        self.received = {t.name: 0 for t in TOPICS}
+        self._truth_seen = 0
+        self.error: str = ""
+        for topic in TOPICS:
+            self.node.create_subscription(
+                rosnode.msg_class(topic.msgtype),
+                topic.name,
+                lambda raw, name=topic.name: self._on_raw(name, raw),
+                rosnode.qos_for(topic),
+                raw=True,
+            )
+        ready = self.node.create_publisher(NodeReady, rosnode.READY_TOPIC, rosnode.READY_QOS)
+        msg = NodeReady()
+        msg.node_name = RECORDER
+        ready.publish(msg)
+        self._thread = threading.Thread(target=self._spin, name="recorder", daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        try:
+            while self.context.ok():
+                self.executor.spin_once(timeout_sec=0.05)
+        except Exception as e:  # context shut down under us at exit, or a real fault
+            if self.context.ok():
+                self.error = f"recorder: {e}"
+
+    def _on_raw(self, name: str, raw: bytes) -> None:
+        with self.lock:
+            self.received[name] += 1
+            if name == "/truth/state":
+                self._truth_seen += 1
+                if (self._truth_seen - 1) % self.truth_decimation:
+                    return
+            if self.writer is not None and not self.writer.closed:
+                self.writer.write_raw(name, raw)
+            if name == "/clock":
+                from membrane_sil.bag import header_stamp_ns
+
+                self.clock_ns = header_stamp_ns(raw)
+            elif name == "/acs/status":
+                self.status = self._deserialize(raw, self._status_cls)
+            elif name == "/sim/diagnostics":
+                msg = self._deserialize(raw, self._diag_cls)
+                for st in msg.status:
+                    if st.name == "sim_node":
+                        self.sim_diagnostics = {kv.key: kv.value for kv in st.values}
+                if self.sim_diagnostics.get("final") == "true":
+                    self.sim_final.set()
+
+    def close(self) -> None:
+        import rclpy
+
+        rclpy.try_shutdown(context=self.context)
+        self._thread.join(timeout=5.0)
+        with self.lock:
+            if self.writer is not None:
+                self.writer.close()

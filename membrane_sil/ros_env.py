@@ -1,0 +1,40 @@
+"""Process environment for every ROS process the project starts.
+
+DDS discovery would otherwise multicast out of the machine's network interface
+(toolchain.md §5), so the discovery range is forced to LOCALHOST here, in the
+project's own code, before rclpy is initialised, and each run gets its own domain.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Mapping
+from pathlib import Path
+
+DISCOVERY_RANGE = "LOCALHOST"
+
+
+def venv_prefix() -> Path:
+    """The venv the interfaces were installed into (the running interpreter's prefix)."""
+    return Path(sys.prefix)
+
+
+def ensure_localhost_discovery() -> None:
+    """Call at the top of every entry point, before `rclpy.init`."""
+    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = DISCOVERY_RANGE
+    os.environ.pop("ROS_LOCALHOST_ONLY", None)  # deprecated, and it overrides the range
+    os.environ.setdefault("AMENT_PREFIX_PATH", str(venv_prefix()))
+
+
+def graph_environment(domain_id: int, base: Mapping[str, str] | None = None) -> dict[str, str]:
+    """Environment for a child process of a run in ROS domain `domain_id`."""
+    if not 0 <= domain_id <= 232:
+        raise ValueError(f"ROS_DOMAIN_ID {domain_id} out of range 0..232")
+    env = dict(os.environ if base is None else base)
+    env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = DISCOVERY_RANGE
+    env.pop("ROS_LOCALHOST_ONLY", None)
+    env["ROS_DOMAIN_ID"] = str(domain_id)
+    env.setdefault("AMENT_PREFIX_PATH", str(venv_prefix()))
+    env["PYTHONUNBUFFERED"] = "1"
+    return env

@@ -1,0 +1,177 @@
+"""Thin rclpy plumbing shared by the four node adapters and the recorder.
+
+Endpoints come from `membrane_sil.topics`; every process gets localhost-only discovery;
+signals set a stop flag that the node's own spin loop checks (rclpy's own handlers can
+swallow the interrupt inside a manual spin loop, toolchain.md §5).
+"""
+
+from __future__ import annotations
+
+import importlib
+import signal
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+from membrane_sil import simtime
+from membrane_sil.params import unflatten
+from membrane_sil.ros_env import ensure_localhost_discovery
+from membrane_sil.topics import BY_NAME, READY_TOPIC, Topic, expected_subscribers
+
+ensure_localhost_discovery()
+
+import rclpy  # noqa: E402  (after the environment is set)
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.node import Node  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
+
+LOCKSTEP_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_ALL,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
+EVENT_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1000,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.VOLATILE,
+)
+READY_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=20,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+
+
+def msg_class(msgtype: str) -> Any:
+    """'sensor_msgs/msg/Imu' -> the rclpy message class."""
+    pkg, kind, name = msgtype.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
+
+
+def qos_for(topic: Topic) -> QoSProfile:
+    return LOCKSTEP_QOS if topic.lockstep else EVENT_QOS
+
+
+class StopFlag:
+    """Set by SIGINT/SIGTERM; checked by the spin loops."""
+
+    def __init__(self) -> None:
+        self.stop = False
+        self.signal: int | None = None
+
+    def __call__(self, signum: int, _frame: Any) -> None:
+        self.stop = True
+        self.signal = signum
+
+    def install(self) -> StopFlag:
+        signal.signal(signal.SIGINT, self)
+        signal.signal(signal.SIGTERM, self)
+        return self
+
+
+def init(argv: list[str] | None = None) -> tuple[StopFlag, list[str]]:
+    """rclpy.init with our own signal handling; returns the flag and the non-ROS arguments."""
+    args = list(sys.argv if argv is None else argv)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    return StopFlag().install(), rclpy.utilities.remove_ros_args(args)
+
+
+def sim_time_override() -> list[Parameter]:
+    return [Parameter("use_sim_time", Parameter.Type.BOOL, True)]
+
+
+def make_node(name: str, use_sim_time: bool = True) -> Node:
+    return Node(
+        name,
+        parameter_overrides=sim_time_override() if use_sim_time else [],
+        automatically_declare_parameters_from_overrides=True,
+    )
+
+
+def node_parameters(node: Node) -> dict[str, Any]:
+    """All parameters given to the node (from --params-file), as the nested dict the cores take."""
+    flat = {name: p.value for name, p in node._parameters.items() if name != "use_sim_time"}
+    return unflatten(flat)
+
+
+def stamp(msg_header: Any, t_ns: int) -> None:
+    msg_header.stamp.sec, msg_header.stamp.nanosec = simtime.split_ns(t_ns)
+
+
+def stamp_ns(msg_header: Any) -> int:
+    return simtime.join_ns(msg_header.stamp.sec, msg_header.stamp.nanosec)
+
+
+class Endpoints:
+    """The publishers of one node, created from the topic table."""
+
+    def __init__(self, node: Node, names: list[str] | tuple[str, ...]) -> None:
+        self.node = node
+        self.pubs: dict[str, Any] = {}
+        for name in names:
+            topic = BY_NAME[name]
+            self.pubs[name] = node.create_publisher(msg_class(topic.msgtype), name, qos_for(topic))
+
+    def matched(self, active_nodes: list[str] | tuple[str, ...]) -> list[str]:
+        """Names of the publishers still missing expected subscribers (empty when all matched)."""
+        missing = []
+        for name, pub in self.pubs.items():
+            need = expected_subscribers(BY_NAME[name], active_nodes)
+            if pub.get_subscription_count() < need:
+                missing.append(f"{name} ({pub.get_subscription_count()}/{need})")
+        return missing
+
+
+def subscribe(node: Node, name: str, callback: Callable[[Any], None]) -> Any:
+    topic = BY_NAME[name]
+    return node.create_subscription(msg_class(topic.msgtype), name, callback, qos_for(topic))
+
+
+def ready_publisher(node: Node) -> Any:
+    from membrane_sil_interfaces.msg import NodeReady
+
+    return node.create_publisher(NodeReady, READY_TOPIC, READY_QOS)
+
+
+def announce_ready(node: Node, pub: Any) -> None:
+    from membrane_sil_interfaces.msg import NodeReady
+
+    msg = NodeReady()
+    msg.node_name = node.get_name()
+    pub.publish(msg)
+
+
+def wait_until(
+    executor: SingleThreadedExecutor,
+    stop: StopFlag,
+    predicate: Callable[[], bool],
+    timeout_s: float,
+    poll_s: float = 0.01,
+) -> bool:
+    """Spin until `predicate()` (True), the timeout or a stop signal (False)."""
+    deadline = time.monotonic() + timeout_s
+    while not stop.stop:
+        if predicate():
+            return True
+        if time.monotonic() > deadline:
+            return False
+        executor.spin_once(timeout_sec=poll_s)
+    return False
+
+
+def spin_until_stopped(executor: SingleThreadedExecutor, stop: StopFlag, poll_s: float = 0.1) -> None:
+    while not stop.stop and rclpy.ok():
+        executor.spin_once(timeout_sec=poll_s)
+
+
+def shutdown(node: Node | None) -> None:
+    try:
+        if node is not None:
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown()

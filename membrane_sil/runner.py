@@ -1,0 +1,303 @@
+"""`sil run`: start the four node processes in their own ROS domain, record every topic,
+show progress, stop cleanly, and write summary.json.
+
+Exit codes: 0 completed; 1 the run failed (start-up timeout, node crash, plant error);
+130 interrupted by SIGINT/SIGTERM. (2, a bad scenario, is raised before anything starts.)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, TextIO
+
+from membrane_sil import params as P
+from membrane_sil.commands import MODE_NAMES
+from membrane_sil.ros_env import ensure_localhost_discovery, graph_environment
+from membrane_sil.scenario import Scenario
+from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
+
+NODE_MODULES = {
+    SIM: "sim_node.node",
+    SENSORS: "sensors_node.node",
+    ACS: "acs_node.node",
+    GROUND: "ground_node.node",
+}
+EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
+STOP_GRACE_S = 10.0
+
+
+@dataclass
+class RunResult:
+    exit_code: int
+    summary: dict[str, Any]
+    out_dir: Path
+    node_exit_codes: dict[str, int | None] = field(default_factory=dict)
+
+
+def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str, dict[str, Any]]:
+    """The ROS parameters of every node for this run (written to out_dir/params/)."""
+    d = scn.data
+    common: dict[str, Any] = {"graph_nodes": active}
+    return {
+        SIM: common
+        | {
+            "exit_on_completion": False,  # the runner stops the graph once the final state is recorded
+            "plant_model": d["plant_model"],
+            "plant_file": str(out_dir / "params" / "plant.yaml"),
+            "duration_s": d["duration_s"],
+            "lockstep": d["lockstep"],
+            "orbit": d["orbit"],
+            "initial": d["initial"],
+        },
+        SENSORS: common | scn.node_params["sensors"] | {"seed": scn.seed},
+        ACS: common | scn.node_params["acs"] | {"period_s": d["lockstep"]["period_s"]},
+        GROUND: common
+        | scn.node_params["ground"]
+        | {"telemetry_log": str(out_dir / "ground_telemetry.jsonl")},
+    }
+
+
+@contextlib.contextmanager
+def allocated_domain(domain_id: int | None) -> Iterator[int]:
+    """A ROS domain for this run: the given one, or a free one reserved machine-wide."""
+    if domain_id is not None:
+        yield domain_id
+        return
+    from domain_coordinator import domain_id as reserve
+
+    with reserve() as did:
+        yield int(did)
+
+
+class _Progress:
+    def __init__(self, stream: TextIO, total_s: float, enabled: bool) -> None:
+        self.stream, self.total_s, self.enabled = stream, total_s, enabled
+        self.tty = enabled and stream.isatty()
+        self.last_print = 0.0
+        self.last_fraction = -1.0
+
+    def update(self, sim_s: float, wall_s: float, mode: str, misses: str) -> None:
+        if not self.enabled:
+            return
+        now = time.monotonic()
+        rtf = sim_s / wall_s if wall_s > 0 else 0.0
+        line = (
+            f"t = {sim_s:8.1f} / {self.total_s:.0f} s   RTF {rtf:6.1f}x   "
+            f"mode {mode:<8}   lockstep misses {misses}"
+        )
+        if self.tty:
+            if now - self.last_print > 0.25:
+                self.stream.write("\r" + line)
+                self.stream.flush()
+                self.last_print = now
+        else:
+            fraction = sim_s / self.total_s if self.total_s else 1.0
+            if fraction - self.last_fraction >= 0.1 or now - self.last_print > 30.0:
+                self.stream.write(line + "\n")
+                self.stream.flush()
+                self.last_print, self.last_fraction = now, fraction
+
+    def done(self) -> None:
+        if self.tty:
+            self.stream.write("\n")
+
+
+def run_scenario(
+    scn: Scenario,
+    out_dir: str | Path,
+    domain_id: int | None = None,
+    progress: bool = True,
+    stream: TextIO = sys.stderr,
+) -> RunResult:
+    ensure_localhost_discovery()
+    out = Path(out_dir).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    bag_path = out / "bag"
+    if bag_path.exists():
+        raise FileExistsError(f"{bag_path} already exists; choose an empty --out directory")
+    (out / "logs").mkdir(exist_ok=True)
+    active = [*GRAPH_NODES, RECORDER]
+    params_dir = out / "params"
+    params_dir.mkdir(exist_ok=True)
+    with open(params_dir / "plant.yaml", "w") as f:
+        import yaml
+
+        yaml.safe_dump(scn.plant_params, f, sort_keys=False)
+    configs = node_parameters(scn, out, active)
+    for node, cfg in configs.items():
+        P.write_ros_params(params_dir / f"{node}.yaml", node, cfg)
+    (out / "scenario.yaml").write_text(scn.to_yaml())
+
+    stop = {"signal": 0}
+
+    def _on_signal(signum: int, _frame: Any) -> None:
+        stop["signal"] = signum
+
+    old_handlers = {s: signal.signal(s, _on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    wall0 = time.monotonic()
+    with allocated_domain(domain_id) as did:
+        from membrane_sil.bag import BagWriter
+        from membrane_sil.recorder import Recorder
+
+        writer = BagWriter(bag_path)
+        writer.set_metadata("membrane_sil.scenario", scn.to_yaml())
+        for node in configs:
+            writer.set_metadata(f"membrane_sil.params.{node}", (params_dir / f"{node}.yaml").read_text())
+        recorder = Recorder(writer, did, int(scn.data["record"]["truth_decimation"]))
+        env = graph_environment(did)
+        procs: dict[str, subprocess.Popen[bytes]] = {}
+        logs = {}
+        try:
+            for node, module in NODE_MODULES.items():
+                logs[node] = open(out / "logs" / f"{node}.log", "wb")
+                procs[node] = subprocess.Popen(
+                    [
+                        sys.executable,
+                        "-m",
+                        module,
+                        "--ros-args",
+                        "--params-file",
+                        str(params_dir / f"{node}.yaml"),
+                    ],
+                    env=env,
+                    stdout=logs[node],
+                    stderr=subprocess.STDOUT,
+                    stdin=subprocess.DEVNULL,
+                    start_new_session=True,  # a terminal's Ctrl-C reaches sil only; sil stops the nodes
+                )
+            status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0)
+        finally:
+            codes, usage = _stop_all(procs)
+            for f in logs.values():
+                f.close()
+            recorder.close()
+            for s, h in old_handlers.items():
+                signal.signal(s, h)
+    diag = recorder.sim_diagnostics
+    if stop["signal"]:
+        exit_status, code = "interrupted", EXIT_INTERRUPTED
+    elif crashed:
+        exit_status, code = f"node_crashed: {crashed}", EXIT_FAILED
+    else:
+        exit_status = diag.get("exit_status", status)
+        code = EXIT_OK if exit_status == "completed" and all(c == 0 for c in codes.values()) else EXIT_FAILED
+        if exit_status == "completed" and code != EXIT_OK:
+            exit_status = "completed_with_node_errors"
+    final_status = recorder.status
+    summary = {
+        "scenario": scn.name,
+        "scenario_file": scn.source,
+        "seed": scn.seed,
+        "plant_model": scn.data["plant_model"],
+        "lockstep_mode": scn.data["lockstep"]["mode"],
+        "period_s": scn.data["lockstep"]["period_s"],
+        "sim_duration_s": float(diag.get("sim_time_s", 0.0)),
+        "wall_time_s": float(diag.get("wall_time_s", 0.0)),
+        "wall_time_total_s": round(time.monotonic() - wall0, 3),
+        "real_time_factor": float(diag.get("real_time_factor", 0.0)),
+        "lockstep_misses": int(diag.get("lockstep_misses", 0)),
+        "rejected_actuator_commands": int(diag.get("rejected_commands", 0)),
+        "exit_status": exit_status,
+        "final_mode": MODE_NAMES.get(final_status.mode, str(final_status.mode)) if final_status else "none",
+        "mode_changes": int(final_status.mode_changes) if final_status else 0,
+        "fdir_events": int(final_status.fdir_events) if final_status else 0,
+        "domain_id": did,
+        "node_exit_codes": codes,
+        "node_resources": usage,
+        "bag": str(bag_path),
+        "message_counts": dict(writer.counts),
+        "recorder_error": recorder.error,
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return RunResult(code, summary, out, codes)
+
+
+def _monitor(
+    scn: Scenario,
+    procs: dict[str, subprocess.Popen[bytes]],
+    recorder: Any,
+    stop: dict[str, int],
+    progress: bool,
+    stream: TextIO,
+    wall0: float,
+) -> tuple[str, str]:
+    """Wait for the sim to finish (or a crash, or a signal). Returns (status, crashed node)."""
+    bar = _Progress(stream, scn.duration_s, progress)
+    stepping_since: float | None = None
+    while True:
+        if stop["signal"]:
+            bar.done()
+            return "interrupted", ""
+        for node, p in procs.items():
+            rc = _reap(p)
+            if rc is not None and node != SIM:
+                bar.done()
+                return "node_crashed", f"{node} exited with {rc} (see logs/{node}.log)"
+        sim_rc = _reap(procs[SIM])
+        sim_s = recorder.clock_ns * 1e-9
+        if sim_s > 0 and stepping_since is None:
+            stepping_since = time.monotonic()
+        status = recorder.status
+        mode = MODE_NAMES.get(status.mode, "?") if status is not None else "-"
+        wall = time.monotonic() - (stepping_since or wall0)
+        bar.update(sim_s, wall, mode, recorder.sim_diagnostics.get("lockstep_misses", "0"))
+        if recorder.sim_final.is_set():
+            bar.done()
+            return recorder.sim_diagnostics.get("exit_status", "unknown"), ""
+        if sim_rc is not None:
+            recorder.sim_final.wait(timeout=5.0)
+            bar.done()
+            if sim_rc != 0:
+                return "sim_failed", f"sim_node exited with {sim_rc} (see logs/sim_node.log)"
+            return recorder.sim_diagnostics.get("exit_status", f"sim_node exit {sim_rc}"), ""
+        time.sleep(0.05)
+
+
+_USAGE: dict[int, dict[str, float]] = {}
+
+
+def _reap(p: subprocess.Popen[bytes], block: bool = False) -> int | None:
+    """Popen.poll() that also keeps the child's resource use (CPU time, peak RSS)."""
+    if p.returncode is not None:
+        return p.returncode
+    try:
+        pid, status, ru = os.wait4(p.pid, 0 if block else os.WNOHANG)
+    except ChildProcessError:
+        return p.poll()
+    if pid:
+        p.returncode = os.waitstatus_to_exitcode(status)
+        _USAGE[p.pid] = {
+            "cpu_s": round(ru.ru_utime + ru.ru_stime, 3),
+            "max_rss_mb": round(ru.ru_maxrss / 1024, 1),
+        }
+    return p.returncode
+
+
+def _stop_all(
+    procs: dict[str, subprocess.Popen[bytes]],
+) -> tuple[dict[str, int | None], dict[str, dict[str, float]]]:
+    """SIGINT every node, wait (then SIGKILL), and collect exit codes and resource use."""
+    for p in procs.values():
+        if _reap(p) is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(p.pid, signal.SIGINT)
+    deadline = time.monotonic() + STOP_GRACE_S
+    for p in procs.values():
+        while _reap(p) is None:
+            if time.monotonic() > deadline:
+                p.kill()
+                _reap(p, block=True)
+                break
+            time.sleep(0.02)
+    codes = {node: p.returncode for node, p in procs.items()}
+    usage = {node: _USAGE.pop(p.pid) for node, p in procs.items() if p.pid in _USAGE}
+    return codes, usage

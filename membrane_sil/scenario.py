@@ -1,0 +1,230 @@
+"""Scenario files: defaults, overrides, `--set key=value`, and strict validation.
+
+A scenario is YAML with the top-level sections of `scenarios/defaults.yaml` plus parameter
+overrides for each node (`plant`, `sensors`, `acs`, `ground`), checked against that node's
+default parameter file. Every key must already exist in the defaults (so a typo is an error
+naming the key, never silently ignored), every value must have the default's type, and the
+constraints below hold. Nothing starts unless the whole scenario is valid.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from membrane_sil import params as P
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULTS_FILE = ROOT / "scenarios" / "defaults.yaml"
+NODE_PARAM_FILES: dict[str, tuple[Path, str]] = {
+    # scenario section -> (default parameter file, node name in it)
+    "sensors": (ROOT / "sensors_node" / "params" / "sensors.yaml", "sensors_node"),
+    "acs": (ROOT / "acs_node" / "params" / "acs.yaml", "acs_node"),
+    "ground": (ROOT / "ground_node" / "params" / "ground.yaml", "ground_node"),
+}
+PLANT_PARAM_DIR = ROOT / "sim_node" / "params"
+PLANT_MODELS = ("standin", "membrane")  # plant_model -> sim_node/params/<plant_model>.yaml
+
+
+def plant_param_file(model: str) -> Path:
+    return PLANT_PARAM_DIR / f"{model}.yaml"
+
+
+class ScenarioError(ValueError):
+    """A scenario file or override is invalid; the message names the key."""
+
+
+def _positive(v: Any) -> bool:
+    return v > 0
+
+
+CONSTRAINTS: dict[str, tuple[Callable[[Any], bool], str]] = {
+    "duration_s": (_positive, "must be > 0"),
+    "seed": (lambda v: isinstance(v, int) and 0 <= v < 2**63, "must be an integer >= 0"),
+    "lockstep.period_s": (lambda v: 1e-3 <= v <= 10.0, "must be in [0.001, 10] s"),
+    "lockstep.timeout_s": (_positive, "must be > 0"),
+    "lockstep.mode": (lambda v: v in ("lockstep", "free"), "must be 'lockstep' or 'free'"),
+    "lockstep.real_time_factor": (lambda v: v > 0, "must be > 0"),
+    "lockstep.max_speed": (lambda v: v >= 0, "must be >= 0 (0 = unlimited)"),
+    "orbit.altitude_km": (lambda v: 150.0 <= v <= 100000.0, "must be in [150, 100000] km"),
+    "orbit.inclination_deg": (lambda v: 0.0 <= v <= 180.0, "must be in [0, 180] deg"),
+    "orbit.raan_deg": (lambda v: -360.0 <= v <= 360.0, "must be in [-360, 360] deg"),
+    "orbit.phase_deg": (lambda v: -360.0 <= v <= 360.0, "must be in [-360, 360] deg"),
+    "initial.tilt_deg": (lambda v: 0.0 <= v <= 90.0, "must be in [0, 90] deg"),
+    "initial.spin_rate_radps": (lambda v: 0.0 <= v <= 1.0, "must be in [0, 1] rad/s"),
+    "plant_model": (
+        lambda v: v in PLANT_MODELS and plant_param_file(v).is_file(),
+        f"must be one of {', '.join(PLANT_MODELS)} with its file in sim_node/params/",
+    ),
+}
+
+
+@dataclass
+class Scenario:
+    source: str  # path of the scenario file
+    data: dict[str, Any]  # fully merged: defaults <- file <- --set
+    plant_params: dict[str, Any] = field(default_factory=dict)
+    node_params: dict[str, dict[str, Any]] = field(default_factory=dict)
+
+    @property
+    def name(self) -> str:
+        return str(self.data["name"])
+
+    @property
+    def seed(self) -> int:
+        return int(self.data["seed"])
+
+    @property
+    def duration_s(self) -> float:
+        return float(self.data["duration_s"])
+
+    def to_yaml(self) -> str:
+        full = copy.deepcopy(self.data)
+        full["plant"] = self.plant_params
+        full.update(self.node_params)
+        return yaml.safe_dump(full, sort_keys=False)
+
+
+def _type_ok(default: Any, value: Any) -> bool:
+    if default is None:
+        return True
+    if isinstance(default, bool):
+        return isinstance(value, bool)
+    if isinstance(default, int):
+        return isinstance(value, int) and not isinstance(value, bool)
+    if isinstance(default, float):
+        return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+    if isinstance(default, str):
+        return isinstance(value, str)
+    if isinstance(default, list):
+        if not isinstance(value, list):
+            return False
+        if default and not isinstance(default[0], (dict, list)):
+            return all(_type_ok(default[0], v) for v in value)
+        return True
+    if isinstance(default, dict):
+        return isinstance(value, dict)
+    return type(default) is type(value)
+
+
+def _type_name(default: Any) -> str:
+    if isinstance(default, bool):
+        return "a boolean"
+    if isinstance(default, int):
+        return "an integer"
+    if isinstance(default, float):
+        return "a finite number"
+    if isinstance(default, str):
+        return "a string"
+    if isinstance(default, list):
+        return "a list" + (
+            f" of {_type_name(default[0])}s" if default and not isinstance(default[0], dict) else ""
+        )
+    if isinstance(default, dict):
+        return "a mapping"
+    return type(default).__name__
+
+
+def merge_checked(
+    defaults: Mapping[str, Any], override: Mapping[str, Any], where: str = ""
+) -> dict[str, Any]:
+    """`defaults` updated by `override`; every override key must exist with the same type."""
+    if not isinstance(override, Mapping):
+        raise ScenarioError(f"'{where or '<top>'}' must be a mapping, got {type(override).__name__}")
+    out = copy.deepcopy(dict(defaults))
+    for key, value in override.items():
+        path = f"{where}.{key}" if where else str(key)
+        if key not in defaults:
+            known = ", ".join(sorted(map(str, defaults))) or "none"
+            raise ScenarioError(f"unknown key '{path}' (known keys here: {known})")
+        default = defaults[key]
+        if isinstance(default, dict) and default and isinstance(value, Mapping):
+            out[key] = merge_checked(default, value, path)
+            continue
+        if not _type_ok(default, value):
+            raise ScenarioError(f"bad value for '{path}': {value!r} (expected {_type_name(default)})")
+        if isinstance(default, float) and isinstance(value, int):
+            value = float(value)
+        out[key] = copy.deepcopy(value)
+    return out
+
+
+def _check_constraints(data: Mapping[str, Any]) -> None:
+    for path, (ok, text) in CONSTRAINTS.items():
+        try:
+            value = P.get_path(data, path)
+        except (KeyError, TypeError):
+            continue
+        if not ok(value):
+            raise ScenarioError(f"bad value for '{path}': {value!r} ({text})")
+
+
+def parse_set(assignment: str) -> tuple[str, Any]:
+    """'orbit.altitude_km=700' -> ('orbit.altitude_km', 700)."""
+    if "=" not in assignment:
+        raise ScenarioError(f"--set expects key=value, got '{assignment}'")
+    key, raw = assignment.split("=", 1)
+    key = key.strip()
+    if not key or any(not p for p in key.split(".")):
+        raise ScenarioError(f"--set: bad key '{key}'")
+    try:
+        value = P.parse_yaml(raw) if raw.strip() else ""
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"--set {key}: cannot parse value '{raw}': {e}") from e
+    return key, value
+
+
+def _nest(key: str, value: Any) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    d = out
+    parts = key.split(".")
+    for p in parts[:-1]:
+        d = d.setdefault(p, {})
+    d[parts[-1]] = value
+    return out
+
+
+def _deep_update(base: dict[str, Any], upd: Mapping[str, Any]) -> None:
+    for k, v in upd.items():
+        if isinstance(v, Mapping) and isinstance(base.get(k), dict):
+            _deep_update(base[k], v)
+        else:
+            base[k] = copy.deepcopy(v)
+
+
+def load_scenario(path: str | Path, sets: list[str] | tuple[str, ...] = ()) -> Scenario:
+    """Load, merge and validate; raises ScenarioError naming the first bad key."""
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError(f"scenario file not found: {path}")
+    try:
+        raw = P.parse_yaml(path.read_text()) or {}
+    except yaml.YAMLError as e:
+        raise ScenarioError(f"{path}: not valid YAML: {e}") from e
+    if not isinstance(raw, dict):
+        raise ScenarioError(f"{path}: top level must be a mapping")
+    for assignment in sets:
+        key, value = parse_set(assignment)
+        _deep_update(raw, _nest(key, value))
+
+    defaults = P.load_yaml(DEFAULTS_FILE)
+    sections = {"plant": {}} | {s: {} for s in NODE_PARAM_FILES}
+    top_defaults = dict(defaults) | sections
+    merge_checked(top_defaults, raw)  # unknown top-level keys and types, before anything else
+    data = merge_checked(defaults, {k: v for k, v in raw.items() if k not in sections})
+    _check_constraints(data)
+
+    plant_file = plant_param_file(data["plant_model"])
+    plant = merge_checked(P.load_yaml(plant_file) or {}, raw.get("plant", {}), "plant")
+    node_params = {}
+    for section, (file, node_name) in NODE_PARAM_FILES.items():
+        node_params[section] = merge_checked(
+            P.load_ros_params(file, node_name), raw.get(section, {}), section
+        )
+    return Scenario(source=str(path), data=data, plant_params=plant, node_params=node_params)

@@ -1,0 +1,73 @@
+"""Every topic of the graph in one place (PX4-style): name, type, publisher, subscribers.
+
+Nodes create their endpoints from this table; the start-up handshake uses it to know how
+many subscribers each publisher must have matched before the first lockstep step, and the
+recorder records every topic listed here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+RECORDER = "recorder"
+SIM, SENSORS, ACS, GROUND = "sim_node", "sensors_node", "acs_node", "ground_node"
+GRAPH_NODES: tuple[str, ...] = (SIM, SENSORS, ACS, GROUND)
+
+
+@dataclass(frozen=True)
+class Topic:
+    name: str
+    msgtype: str  # 'pkg/msg/Name'
+    publisher: str
+    subscribers: tuple[str, ...]
+    lockstep: bool = True  # on the per-step path: reliable, keep-all
+
+
+_ALL_SIM_TIME = (SENSORS, ACS, GROUND, RECORDER)
+
+TOPICS: tuple[Topic, ...] = (
+    Topic("/clock", "rosgraph_msgs/msg/Clock", SIM, _ALL_SIM_TIME),
+    Topic("/truth/state", "membrane_sil_interfaces/msg/TruthState", SIM, (SENSORS, RECORDER)),
+    Topic("/sim/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", SIM, (RECORDER,)),
+    Topic("/sensors/imu", "sensor_msgs/msg/Imu", SENSORS, (ACS, RECORDER)),
+    Topic("/sensors/magnetometer", "sensor_msgs/msg/MagneticField", SENSORS, (ACS, RECORDER)),
+    Topic(
+        "/sensors/star_tracker", "membrane_sil_interfaces/msg/StarTrackerAttitude", SENSORS, (ACS, RECORDER)
+    ),
+    Topic("/sensors/gps", "membrane_sil_interfaces/msg/GpsSolution", SENSORS, (ACS, RECORDER)),
+    Topic("/sensors/sun", "membrane_sil_interfaces/msg/SunSensor", SENSORS, (ACS, RECORDER)),
+    Topic(
+        "/sensors/membrane_camera",
+        "membrane_sil_interfaces/msg/MembraneCameraObservation",
+        SENSORS,
+        (ACS, RECORDER),
+    ),
+    Topic("/sensors/sync", "membrane_sil_interfaces/msg/StepSync", SENSORS, (ACS, RECORDER)),
+    Topic("/acs/actuator_cmd", "membrane_sil_interfaces/msg/ActuatorCommand", ACS, (SIM, RECORDER)),
+    Topic("/acs/attitude_estimate", "membrane_sil_interfaces/msg/AttitudeEstimate", ACS, (RECORDER,)),
+    Topic("/acs/status", "membrane_sil_interfaces/msg/AcsStatus", ACS, (GROUND, RECORDER)),
+    Topic("/acs/mode_ack", "membrane_sil_interfaces/msg/ModeAck", ACS, (GROUND, RECORDER)),
+    Topic("/ground/mode_cmd", "membrane_sil_interfaces/msg/ModeCommand", GROUND, (ACS, RECORDER)),
+)
+
+BY_NAME: dict[str, Topic] = {t.name: t for t in TOPICS}
+
+READY_TOPIC = "/sil/ready"
+READY_MSGTYPE = "membrane_sil_interfaces/msg/NodeReady"
+
+SENSOR_TOPICS: tuple[str, ...] = tuple(
+    t.name for t in TOPICS if t.publisher == SENSORS and t.name != "/sensors/sync"
+)
+
+
+def published_by(node: str) -> tuple[Topic, ...]:
+    return tuple(t for t in TOPICS if t.publisher == node)
+
+
+def subscribed_by(node: str) -> tuple[Topic, ...]:
+    return tuple(t for t in TOPICS if node in t.subscribers)
+
+
+def expected_subscribers(topic: Topic, active_nodes: tuple[str, ...] | list[str]) -> int:
+    """Subscribers `topic` must have matched when the graph is made of `active_nodes`."""
+    return sum(1 for n in topic.subscribers if n in active_nodes)

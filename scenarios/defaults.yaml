@@ -1,0 +1,32 @@
+# Defaults for every scenario key outside the per-node sections. A scenario file or
+# `sil run --set key=value` may only change keys that exist here (or in the node parameter
+# files: plant -> sim_node/params/<plant_model>.yaml, sensors -> sensors_node/params/sensors.yaml,
+# acs -> acs_node/params/acs.yaml, ground -> ground_node/params/ground.yaml).
+# docs/scenarios.md lists every key.
+name: unnamed
+description: ""
+duration_s: 600.0          # sim time, s
+seed: 1                    # one seed for the run; each sensor derives its own generator from it
+plant_model: standin       # file in sim_node/params/ (standin = clearly marked stand-in until issue 7 lands)
+
+lockstep:
+  mode: lockstep           # lockstep | free (free-running, paced at real_time_factor)
+  period_s: 0.1            # control / truth step, s
+  timeout_s: 10.0          # wall time sim_node waits for the command of a step before counting a miss
+  real_time_factor: 1.0    # free mode: sim seconds per wall second
+  max_speed: 0.0           # lockstep mode: cap on sim seconds per wall second (0 = as fast as possible)
+  startup_timeout_s: 60.0  # wall time allowed for every node to come up and match its endpoints
+
+orbit:                     # circular Keplerian orbit (thesis Table 4-1)
+  altitude_km: 1000.0
+  inclination_deg: 99.5
+  raan_deg: 0.0
+  phase_deg: 0.0
+
+initial:
+  tilt_deg: 10.0            # spin axis tilt from the orbit normal about the orbit-plane x axis
+  spin_rate_radps: 0.1      # thesis erratum: Table 4-1 prints 0.01; everything else needs 0.1
+  transverse_rate_radps: [0.0, 0.0]   # extra body x, y rate (tumble), rad/s
+
+record:
+  truth_decimation: 1      # record every n-th /truth/state (1 = all)

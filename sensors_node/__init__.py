@@ -1,0 +1,1 @@
+"""sensors_node: sensor models fed by /truth/state only (ROS-free cores + rclpy adapter)."""

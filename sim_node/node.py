@@ -1,0 +1,247 @@
+"""sim_node: thin rclpy adapter around the plant and the lockstep stepper.
+
+It is the graph's only clock. Per control step k it publishes /clock = t_k and
+/truth/state(k), waits (lockstep mode) for /acs/actuator_cmd stamped k, and integrates to
+k+1. A command that does not arrive within `lockstep.timeout_s` is a counted, logged miss
+(the last command is held). In free mode it paces t_k against the wall clock at
+`lockstep.real_time_factor` and applies the newest command it has.
+"""
+
+from __future__ import annotations
+
+import array
+import sys
+import time
+from typing import Any
+
+import numpy as np
+from rclpy.duration import Duration
+
+from membrane_sil import rosnode, simtime
+from membrane_sil.params import load_yaml
+from membrane_sil.topics import GRAPH_NODES, SIM
+from sim_node.plant_factory import make_plant
+from sim_node.plant_interface import PlantStateError, PlantTruth
+from sim_node.stepper import Stepper
+
+EXIT_OK, EXIT_STARTUP, EXIT_PLANT = 0, 2, 3
+
+
+def _vec(v: Any, a: Any) -> None:
+    v.x, v.y, v.z = float(a[0]), float(a[1]), float(a[2])
+
+
+def _doubles(a: np.ndarray) -> array.array:
+    out = array.array("d")
+    out.frombytes(np.ascontiguousarray(a, dtype=np.float64).tobytes())
+    return out
+
+
+class SimNode:
+    def __init__(self, node: Any, cfg: dict[str, Any], stop: rosnode.StopFlag) -> None:
+        from membrane_sil_interfaces.msg import TruthState
+        from rosgraph_msgs.msg import Clock
+
+        self.node, self.cfg, self.stop = node, cfg, stop
+        self.log = node.get_logger()
+        lock = cfg["lockstep"]
+        self.mode = lock["mode"]
+        self.timeout_s = float(lock["timeout_s"])
+        self.rtf = float(lock["real_time_factor"])
+        self.max_speed = float(lock["max_speed"])
+        self.startup_timeout_s = float(lock["startup_timeout_s"])
+        self.period_ns = simtime.period_ns(float(lock["period_s"]))
+        self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
+        self.exit_on_completion = bool(cfg.get("exit_on_completion", True))
+        plant_params = load_yaml(cfg["plant_file"])
+        plant = make_plant(cfg["plant_model"], plant_params, cfg["orbit"], cfg["initial"])
+        self.stepper = Stepper(plant, self.period_ns * 1e-9, float(cfg["duration_s"]))
+        self.executor = rosnode.SingleThreadedExecutor()
+        self.executor.add_node(node)
+        self.endpoints = rosnode.Endpoints(node, ["/clock", "/truth/state", "/sim/diagnostics"])
+        self.pending: dict[int, Any] = {}
+        rosnode.subscribe(node, "/acs/actuator_cmd", self._on_command)
+        self.ready: set[str] = set()
+        from membrane_sil_interfaces.msg import NodeReady
+
+        node.create_subscription(NodeReady, rosnode.READY_TOPIC, self._on_ready, rosnode.READY_QOS)
+        self._clock_msg = Clock()
+        self._truth_msg = TruthState()
+        self.exit_status = "running"
+        self.wall_start = 0.0
+
+    def _on_command(self, msg: Any) -> None:
+        if msg.step >= self.stepper.step:
+            self.pending[int(msg.step)] = msg
+        else:
+            self.log.warning(
+                f"late actuator command for step {msg.step} (now at {self.stepper.step}); ignored"
+            )
+
+    def _on_ready(self, msg: Any) -> None:
+        self.ready.add(msg.node_name)
+
+    # -- start-up -------------------------------------------------------------------------
+    def _missing(self) -> list[str]:
+        want = [n for n in self.active_nodes if n != SIM]
+        missing = [f"node {n}" for n in want if n not in self.ready]
+        return missing + self.endpoints.matched(self.active_nodes)
+
+    def wait_for_graph(self) -> bool:
+        ok = rosnode.wait_until(self.executor, self.stop, lambda: not self._missing(), self.startup_timeout_s)
+        if not ok and not self.stop.stop:
+            self.log.error(
+                f"start-up timeout after {self.startup_timeout_s:.0f} s; missing: {self._missing()}"
+            )
+        return ok
+
+    # -- publishing -------------------------------------------------------------------------
+    def publish_state(self, truth: PlantTruth) -> None:
+        t_ns = self.stepper.step * self.period_ns
+        self._clock_msg.clock.sec, self._clock_msg.clock.nanosec = simtime.split_ns(t_ns)
+        self.endpoints.pubs["/clock"].publish(self._clock_msg)
+        m = self._truth_msg
+        rosnode.stamp(m.header, t_ns)
+        m.header.frame_id = "eci"
+        m.step = self.stepper.step
+        q = truth.hub_attitude_eci
+        m.hub_attitude_eci.x, m.hub_attitude_eci.y, m.hub_attitude_eci.z, m.hub_attitude_eci.w = map(float, q)
+        _vec(m.hub_angular_velocity_body, truth.hub_angular_velocity_body)
+        _vec(m.position_eci, truth.position_eci)
+        _vec(m.velocity_eci, truth.velocity_eci)
+        _vec(m.magnetic_field_eci, truth.magnetic_field_eci)
+        _vec(m.magnetic_field_body, truth.magnetic_field_body)
+        _vec(m.spin_axis_eci, truth.spin_axis_eci)
+        m.particle_count = int(truth.membrane_positions_body.shape[0])
+        m.membrane_positions_body = _doubles(truth.membrane_positions_body.ravel())
+        _vec(m.mtq_dipole_applied, self.stepper.applied.mtq_dipole_body)
+        m.loop_currents_applied = _doubles(self.stepper.applied.loop_currents)
+        m.rejected_commands = self.stepper.counters.rejected_commands
+        m.energy_j = float(truth.energy_j)
+        self.endpoints.pubs["/truth/state"].publish(m)
+
+    def publish_diagnostics(self, final: bool) -> None:
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+        c = self.stepper.counters
+        wall = max(time.monotonic() - self.wall_start, 1e-9)
+        sim_s = self.stepper.step * self.period_ns * 1e-9
+        values = {
+            "step": self.stepper.step,
+            "steps_total": self.stepper.step_count,
+            "sim_time_s": f"{sim_s:.6f}",
+            "wall_time_s": f"{wall:.3f}",
+            "real_time_factor": f"{sim_s / wall:.3f}",
+            "lockstep_misses": c.lockstep_misses,
+            "missed_steps": ",".join(map(str, c.missed_steps[:50])),
+            "rejected_commands": c.rejected_commands,
+            "last_rejection": c.last_rejection,
+            "mode": self.mode,
+            "exit_status": self.exit_status,
+            "final": str(final).lower(),
+        }
+        status = DiagnosticStatus()
+        status.name = SIM
+        status.hardware_id = "plant"
+        ok = self.exit_status in ("running", "completed")
+        status.level = DiagnosticStatus.OK if ok else DiagnosticStatus.ERROR
+        status.message = self.exit_status
+        status.values = [KeyValue(key=k, value=str(v)) for k, v in values.items()]
+        msg = DiagnosticArray()
+        rosnode.stamp(msg.header, self.stepper.step * self.period_ns)
+        msg.status = [status]
+        self.endpoints.pubs["/sim/diagnostics"].publish(msg)
+
+    # -- the loop -------------------------------------------------------------------------
+    def _wait_command(self) -> Any:
+        k = self.stepper.step
+        got = rosnode.wait_until(
+            self.executor, self.stop, lambda: k in self.pending, self.timeout_s, poll_s=0.5
+        )
+        if not got:
+            return None
+        return self.pending.pop(k)
+
+    def _pace(self, t_ns: int, speed: float) -> None:
+        target = self.wall_start + t_ns * 1e-9 / speed
+        while not self.stop.stop:
+            dt = target - time.monotonic()
+            if dt <= 0:
+                break
+            self.executor.spin_once(timeout_sec=min(dt, 0.05))
+
+    def run(self) -> int:
+        if not self.wait_for_graph():
+            self.exit_status = "interrupted" if self.stop.stop else "startup_timeout"
+            return EXIT_OK if self.stop.stop else EXIT_STARTUP
+        self.log.info(
+            f"graph ready ({', '.join(sorted(self.ready))}); {self.stepper.step_count} steps of "
+            f"{self.period_ns * 1e-9:g} s, mode {self.mode}"
+        )
+        self.wall_start = time.monotonic()
+        diag_every = max(1, round(1e9 / self.period_ns))  # about once per sim second
+        rc = EXIT_OK
+        try:
+            while not self.stop.stop:
+                self.publish_state(self.stepper.truth())
+                if self.stepper.step % diag_every == 0:
+                    self.publish_diagnostics(final=False)
+                if self.stepper.finished:
+                    self.exit_status = "completed"
+                    break
+                if self.mode == "lockstep":
+                    cmd = self._wait_command()
+                    if self.stop.stop:
+                        break
+                    if cmd is None:
+                        self.stepper.miss()
+                        self.log.warning(
+                            f"lockstep miss at step {self.stepper.step}: "
+                            f"no command within {self.timeout_s:g} s "
+                            f"(total {self.stepper.counters.lockstep_misses})"
+                        )
+                else:
+                    self._pace(self.stepper.step * self.period_ns, self.rtf)
+                    self.executor.spin_once(timeout_sec=0.0)
+                    ready = [s for s in self.pending if s <= self.stepper.step]
+                    cmd = self.pending[max(ready)] if ready else None
+                    for s in ready:
+                        del self.pending[s]
+                if cmd is not None:
+                    reason = self.stepper.accept_command(
+                        [cmd.mtq_dipole.x, cmd.mtq_dipole.y, cmd.mtq_dipole.z], list(cmd.loop_currents)
+                    )
+                    if reason:
+                        self.log.error(f"actuator command rejected at step {self.stepper.step}: {reason}")
+                if self.mode == "lockstep" and self.max_speed > 0:
+                    self._pace((self.stepper.step + 1) * self.period_ns, self.max_speed)
+                self.stepper.advance()
+            else:
+                self.exit_status = "interrupted"
+        except PlantStateError as e:
+            self.exit_status = f"plant_error: {e}"
+            self.log.error(f"plant state error, stopping the run: {e}")
+            rc = EXIT_PLANT
+        self.publish_diagnostics(final=True)
+        for pub in self.endpoints.pubs.values():
+            pub.wait_for_all_acked(Duration(seconds=5.0))
+        # Under `sil run` the runner stops the graph once it has the final diagnostics; exiting
+        # right after publishing could drop the last samples still in flight to the recorder.
+        linger_s = 1.0 if self.exit_on_completion else 1e9
+        rosnode.wait_until(self.executor, self.stop, lambda: False, linger_s, poll_s=0.1)
+        return rc
+
+
+def main(argv: list[str] | None = None) -> int:
+    stop, _ = rosnode.init(argv)
+    node = rosnode.make_node(SIM, use_sim_time=False)
+    rc = 1
+    try:
+        rc = SimNode(node, rosnode.node_parameters(node), stop).run()
+    finally:
+        rosnode.shutdown(node)
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,25 @@
+"""Shared fixtures. Integration tests (marker `ros`) get their own ROS domain each."""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"  # before anything imports rclpy
+
+
+@pytest.fixture
+def ros_domain(monkeypatch: pytest.MonkeyPatch) -> Iterator[int]:
+    """A ROS domain reserved machine-wide for this test (safe under pytest-xdist)."""
+    from domain_coordinator import domain_id
+
+    with domain_id() as did:
+        monkeypatch.setenv("ROS_DOMAIN_ID", str(did))
+        monkeypatch.setenv("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        yield int(did)

@@ -1,0 +1,165 @@
+"""The real four-node graph, started by `sil run`, asserted on what crossed the topics."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+from membrane_sil.bag import topic_counts
+from membrane_sil.ros_env import graph_environment
+from membrane_sil.topics import TOPICS
+from tests.integration.helpers import (
+    DEMO,
+    ROOT,
+    child_pids_with,
+    environ_of,
+    messages,
+    sil_command,
+    sil_run,
+    truth_tuple,
+)
+
+pytestmark = pytest.mark.ros
+
+
+def test_lockstep_run_keeps_every_step(tmp_path: Path, ros_domain: int) -> None:
+    rc, output, s = sil_run(tmp_path / "run", ros_domain, "duration_s=30")
+    assert rc == 0, output
+    for key in (
+        "scenario",
+        "seed",
+        "sim_duration_s",
+        "wall_time_s",
+        "real_time_factor",
+        "lockstep_misses",
+        "exit_status",
+        "final_mode",
+    ):
+        assert key in s
+    assert s["exit_status"] == "completed" and s["lockstep_misses"] == 0
+    assert s["sim_duration_s"] == pytest.approx(30.0)
+    assert set(s["node_exit_codes"].values()) == {0}  # clean shutdown of every node
+    assert s["final_mode"] == "MANEUVER"  # the timeline's command executed at t = 10 s
+
+    bag = Path(s["bag"])
+    counts = topic_counts(bag)
+    assert set(counts) == {t.name for t in TOPICS}
+    truth = [m for _, m in messages(bag, "/truth/state")]
+    assert [m.step for m in truth] == list(range(301))
+    commands = [m for _, m in messages(bag, "/acs/actuator_cmd")]
+    assert [m.step for m in commands] == list(range(301))  # one per published state (last one unused)
+    clock = [m.clock.sec * 10**9 + m.clock.nanosec for _, m in messages(bag, "/clock")]
+    assert clock == [k * 100_000_000 for k in range(301)]  # strictly monotonic, exact steps
+    applied = [(m.mtq_dipole_applied.x, m.mtq_dipole_applied.y, m.mtq_dipole_applied.z) for m in truth[1:]]
+    sent = [(m.mtq_dipole.x, m.mtq_dipole.y, m.mtq_dipole.z) for m in commands[:-1]]
+    assert applied == sent  # state k+1 was integrated with exactly the command stamped k
+    acks = [m for _, m in messages(bag, "/acs/mode_ack")]
+    assert [(a.command_id, a.accepted, a.executed) for a in acks] == [(1, True, False), (1, True, True)]
+
+
+def test_same_seed_same_truth_at_two_speeds(tmp_path: Path, ros_domain: int) -> None:
+    runs = []
+    for name, sets in (("a", ()), ("b", ("lockstep.max_speed=25",)), ("c", ("seed=2",))):
+        rc, output, s = sil_run(tmp_path / name, ros_domain, "duration_s=15", *sets)
+        assert rc == 0, output
+        runs.append([truth_tuple(m) for _, m in messages(Path(s["bag"]), "/truth/state")])
+        if name == "b":
+            assert s["real_time_factor"] <= 26.0  # the speed limit was in force
+    assert len(runs[0]) == 151
+    assert runs[0] == runs[1]  # same seed, different pace: bit-identical truth
+    assert runs[0] != runs[2]  # a different seed changes the sensor noise, hence the closed loop
+
+
+def test_bad_key_is_refused_before_anything_starts(tmp_path: Path, ros_domain: int) -> None:
+    out = tmp_path / "never"
+    rc, output, _ = sil_run(out, ros_domain, "orbit.altitud_km=700")
+    assert rc == 2
+    assert "unknown key 'orbit.altitud_km'" in output
+    assert not out.exists()
+
+
+def test_bad_timeline_is_refused(tmp_path: Path, ros_domain: int) -> None:
+    scenario = tmp_path / "bad.yaml"
+    scenario.write_text("name: bad\nground:\n  timeline:\n    - {t: 5, mode: HOVER}\n")
+    rc, output, _ = sil_run(tmp_path / "never", ros_domain, scenario=scenario)
+    assert rc == 2 and "unknown mode 'HOVER'" in output
+
+
+def test_free_running_mode_is_paced(tmp_path: Path, ros_domain: int) -> None:
+    rc, output, s = sil_run(
+        tmp_path / "free", ros_domain, "duration_s=10", "lockstep.mode=free", "lockstep.real_time_factor=5.0"
+    )
+    assert rc == 0, output
+    assert s["exit_status"] == "completed"
+    assert 1.9 <= s["wall_time_s"] <= 4.0  # 10 s at 5x is 2 s of wall time
+    assert topic_counts(Path(s["bag"]))["/truth/state"] == 101
+
+
+def _start(out: Path, domain: int, duration: str = "duration_s=600") -> subprocess.Popen[str]:
+    cmd = sil_command(
+        "run", str(DEMO), "--out", str(out), "--domain-id", str(domain), "--quiet", "--set", duration
+    )
+    return subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+        env=graph_environment(domain),
+        cwd=ROOT,
+    )
+
+
+def _wait_stepping(out: Path, timeout: float = 60.0) -> None:
+    log = out / "logs" / "sim_node.log"
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if log.exists() and "graph ready" in log.read_text():
+            time.sleep(1.0)
+            return
+        time.sleep(0.1)
+    raise AssertionError("graph never became ready")
+
+
+def test_sigint_stops_cleanly_and_keeps_the_bag(tmp_path: Path, ros_domain: int) -> None:
+    out = tmp_path / "int"
+    p = _start(out, ros_domain)
+    _wait_stepping(out)
+    pids = child_pids_with(str(out / "params"))
+    assert len(pids) == 4
+    for pid in pids:  # the project set the environment, not the test's shell
+        env = environ_of(pid)
+        assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+        assert env["ROS_DOMAIN_ID"] == str(ros_domain)
+    p.send_signal(signal.SIGINT)
+    output, _ = p.communicate(timeout=60)
+    assert p.returncode == 130, output
+    s = json.loads((out / "summary.json").read_text())
+    assert s["exit_status"] == "interrupted"
+    assert set(s["node_exit_codes"].values()) == {0}
+    counts = topic_counts(Path(s["bag"]))  # the bag is closed intact and readable
+    assert counts["/truth/state"] > 10
+    assert len(messages(Path(s["bag"]), "/truth/state")) == counts["/truth/state"]
+
+
+def test_node_crash_is_reported_and_the_bag_kept(tmp_path: Path, ros_domain: int) -> None:
+    out = tmp_path / "crash"
+    p = _start(out, ros_domain)
+    _wait_stepping(out)
+    [acs] = [
+        pid
+        for pid in child_pids_with(str(out / "params"))
+        if "acs_node" in Path(f"/proc/{pid}/cmdline").read_text()
+    ]
+    import os
+
+    os.kill(acs, signal.SIGKILL)
+    output, _ = p.communicate(timeout=60)
+    assert p.returncode == 1, output
+    s = json.loads((out / "summary.json").read_text())
+    assert s["exit_status"].startswith("node_crashed: acs_node")
+    assert topic_counts(Path(s["bag"]))["/truth/state"] > 10

@@ -1,0 +1,84 @@
+"""Node processes on their own: clean shutdown on signals, and counted lockstep misses."""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from membrane_sil import params as P
+from membrane_sil.ros_env import graph_environment
+from membrane_sil.runner import NODE_MODULES, node_parameters
+from membrane_sil.scenario import load_scenario
+from membrane_sil.topics import ACS, RECORDER, SENSORS, SIM
+from tests.integration.helpers import DEMO, ROOT
+
+pytestmark = pytest.mark.ros
+
+
+def _write_params(tmp_path: Path, active: list[str], *sets: str) -> dict[str, Path]:
+    scn = load_scenario(DEMO, list(sets))
+    import yaml
+
+    (tmp_path / "params").mkdir(exist_ok=True)
+    (tmp_path / "params" / "plant.yaml").write_text(yaml.safe_dump(scn.plant_params))
+    files = {}
+    for node, cfg in node_parameters(scn, tmp_path, active).items():
+        if node == SIM:
+            cfg["exit_on_completion"] = True  # no runner here to stop it
+        files[node] = tmp_path / "params" / f"{node}.yaml"
+        P.write_ros_params(files[node], node, cfg)
+    return files
+
+
+def _launch(node: str, files: dict[str, Path], domain: int) -> subprocess.Popen[str]:
+    cmd = [sys.executable, "-m", NODE_MODULES[node], "--ros-args", "--params-file", str(files[node])]
+    return subprocess.Popen(
+        cmd,
+        env=graph_environment(domain),
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_every_node_exits_zero_on_signal(tmp_path: Path, ros_domain: int, signum: int) -> None:
+    files = _write_params(tmp_path, list(NODE_MODULES))
+    procs = {n: _launch(n, files, ros_domain) for n in NODE_MODULES}
+    time.sleep(3.0)  # up and spinning (sim_node waiting for the graph, the others matched)
+    for p in procs.values():
+        assert p.poll() is None
+        p.send_signal(signum)
+    for node, p in procs.items():
+        out, _ = p.communicate(timeout=10)
+        assert p.returncode == 0, f"{node}: {out}"
+
+
+def test_missing_commands_are_counted_not_silent(tmp_path: Path, ros_domain: int) -> None:
+    """Without an ACS every step times out: each is counted, reported, and the run still ends."""
+    from membrane_sil.recorder import Recorder
+
+    active = [SIM, SENSORS, RECORDER]
+    files = _write_params(tmp_path, active, "duration_s=1.0", "lockstep.timeout_s=0.05")
+    probe = Recorder(None, ros_domain)  # subscribes to every topic, announces itself as the recorder
+    try:
+        sensors = _launch(SENSORS, files, ros_domain)
+        sim = _launch(SIM, files, ros_domain)
+        out, _ = sim.communicate(timeout=60)
+        assert sim.returncode == 0, out
+        assert probe.sim_final.wait(10.0)
+        assert probe.sim_diagnostics["lockstep_misses"] == "10"
+        assert probe.sim_diagnostics["missed_steps"] == ",".join(str(k) for k in range(10))
+        assert out.count("lockstep miss at step") == 10
+        sensors.send_signal(signal.SIGINT)
+        sensors.communicate(timeout=10)
+        assert sensors.returncode == 0
+    finally:
+        probe.close()
+    assert ACS not in active

@@ -1,0 +1,72 @@
+import numpy as np
+import pytest
+
+from membrane_sil.bag import (
+    BagWriter,
+    custom_data,
+    header_stamp_ns,
+    make_typestore,
+    read_messages,
+    topic_counts,
+)
+from membrane_sil.topics import TOPICS
+
+
+def truth(ts, step: int):
+    T = ts.types
+    Time, Header = T["builtin_interfaces/msg/Time"], T["std_msgs/msg/Header"]
+    V3, Pt, Qn = (
+        T["geometry_msgs/msg/Vector3"],
+        T["geometry_msgs/msg/Point"],
+        T["geometry_msgs/msg/Quaternion"],
+    )
+    v = V3(x=0.0, y=0.0, z=float(step))
+    return T["membrane_sil_interfaces/msg/TruthState"](
+        header=Header(stamp=Time(sec=step // 10, nanosec=(step % 10) * 100_000_000), frame_id="eci"),
+        step=step,
+        hub_attitude_eci=Qn(x=0.0, y=0.0, z=0.0, w=1.0),
+        hub_angular_velocity_body=v,
+        position_eci=Pt(x=7.0e6, y=0.0, z=0.0),
+        velocity_eci=v,
+        magnetic_field_eci=v,
+        magnetic_field_body=v,
+        spin_axis_eci=v,
+        particle_count=2,
+        membrane_positions_body=np.arange(6, dtype=np.float64),
+        mtq_dipole_applied=v,
+        loop_currents_applied=np.zeros(4),
+        rejected_commands=0,
+        energy_j=1.5,
+    )
+
+
+def test_every_topic_type_is_known_and_stamped_first() -> None:
+    ts = make_typestore()
+    for topic in TOPICS:
+        fields = ts.get_msgdef(topic.msgtype).fields
+        first_type = fields[0][1]
+        # the recorder stamps messages from the first field: a Header or a Time
+        assert "Header" in str(first_type) or "Time" in str(first_type), topic.name
+
+
+def test_write_read_roundtrip(tmp_path) -> None:
+    path = tmp_path / "bag"
+    w = BagWriter(path)
+    w.set_metadata("membrane_sil.scenario", "name: x\n")
+    ts = w.typestore
+    for k in range(25):
+        raw = ts.serialize_cdr(truth(ts, k), "membrane_sil_interfaces/msg/TruthState")
+        assert header_stamp_ns(raw) == k * 100_000_000
+        w.write_raw("/truth/state", raw)
+    w.close()
+    assert topic_counts(path)["/truth/state"] == 25
+    assert custom_data(path)["membrane_sil.scenario"] == "name: x\n"
+    msgs = list(read_messages(path, ["/truth/state"]))
+    assert [m.step for _, _, m in msgs] == list(range(25))
+    assert [t for _, t, _ in msgs] == [k * 100_000_000 for k in range(25)]
+    np.testing.assert_array_equal(msgs[-1][2].membrane_positions_body, np.arange(6.0))
+
+
+def test_short_message_has_no_stamp() -> None:
+    with pytest.raises(ValueError, match="too short"):
+        header_stamp_ns(b"\x00\x01\x00\x00")

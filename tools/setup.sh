@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Project set-up: venv with Python 3.11, pinned packages, ROS wheel fix-up, interface
+# package built into the venv, the project installed editable (gives the `sil` command).
+# Idempotent: a stamp over every input makes a second run a no-op (< 1 s).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+VENV=${VENV:-$ROOT/.venv}
+PY=${PYTHON:-python3.11}
+IFACE=ros_ws/src/membrane_sil_interfaces
+STAMP=$VENV/.membrane_sil_setup
+
+inputs_hash() {
+  { cat requirements.lock pyproject.toml tools/setup.sh tools/fix_ros_wheels.sh;
+    find "$IFACE" -type f | LC_ALL=C sort | xargs cat; } | sha256sum | cut -d' ' -f1
+}
+want=$(inputs_hash)
+if [ -f "$STAMP" ] && [ "$(cat "$STAMP")" = "$want" ] && [ -x "$VENV/bin/sil" ]; then
+  echo "set-up: up to date ($VENV)"
+  exit 0
+fi
+
+t0=$(date +%s)
+command -v "$PY" >/dev/null || { echo "set-up: $PY not found (the ROS 2 Jazzy wheels need CPython 3.11)" >&2; exit 1; }
+[ -x "$VENV/bin/python" ] || { echo "set-up: creating $VENV"; "$PY" -m venv "$VENV"; }
+echo "set-up: installing pinned packages (requirements.lock)"
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check -r requirements.lock
+
+export VIRTUAL_ENV=$VENV
+export PATH=$VENV/bin:$PATH
+export AMENT_PREFIX_PATH=$VENV
+bash tools/fix_ros_wheels.sh
+
+echo "set-up: building membrane_sil_interfaces into the venv"
+mkdir -p build
+B=build/membrane_sil_interfaces
+cmake -S "$IFACE" -B "$B" -G Ninja -DCMAKE_INSTALL_PREFIX="$VENV" -DBUILD_TESTING=OFF \
+  -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE="$VENV/bin/python" >build/interfaces.cfg.log 2>&1 \
+  || { cat build/interfaces.cfg.log; exit 1; }
+cmake --build "$B" -j"$(nproc)" >build/interfaces.build.log 2>&1 || { tail -50 build/interfaces.build.log; exit 1; }
+cmake --install "$B" >/dev/null
+
+echo "set-up: installing the project (editable)"
+"$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation --config-settings editable_mode=compat -e .
+"$VENV/bin/python" -c "from membrane_sil_interfaces.msg import TruthState, ActuatorCommand; import rclpy, numba, rosbags" \
+  || { echo "set-up: import check failed" >&2; exit 1; }
+echo "$want" >"$STAMP"
+echo "set-up: done in $(( $(date +%s) - t0 )) s"
