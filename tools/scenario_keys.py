@@ -1,7 +1,7 @@
 """Print (or check) the table of every scenario key for docs/scenarios.md.
 
-    python tools/scenario_keys.py            # print the table
-    python tools/scenario_keys.py --check    # exit 1 if docs/scenarios.md misses a key
+python tools/scenario_keys.py            # print the table
+python tools/scenario_keys.py --check    # exit 1 if docs/scenarios.md misses a key
 """
 
 from __future__ import annotations
