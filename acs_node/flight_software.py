@@ -110,9 +110,9 @@ class FlightSoftware:
         for t, rate in frame.gyro:
             self.estimator.gyro(t, rate)
             self.last_gyro_ns = t
-        for t, q, valid in frame.star_tracker:
+        for t, q_measured, valid in frame.star_tracker:
             if valid:
-                self.estimator.star_tracker(t, q)
+                self.estimator.star_tracker(t, q_measured)
         for t, b in frame.magnetometer:
             self.b_prev, self.b_prev_t = self.b_last, self.b_last_t
             self.b_last, self.b_last_t = b, t
@@ -130,7 +130,7 @@ class FlightSoftware:
 
         target = self._target_eci()
         limit = float(self.p["limits"]["mtq_dipole_am2"])
-        dipole = np.zeros(3)
+        dipole: FloatArray = np.zeros(3)
         if self.modes.mode == SAFE:
             if self.b_last is not None and self.b_prev is not None:
                 dt = (self.b_last_t - self.b_prev_t) * 1e-9

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import sys
 from collections import deque
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -45,7 +46,7 @@ class AcsNode:
         self.received = dict.fromkeys(SENSOR_TOPICS, 0)
         self.syncs: deque[Any] = deque()
         for topic in SENSOR_TOPICS:
-            rosnode.subscribe(node, topic, lambda msg, t=topic: self._on_sensor(t, msg))
+            rosnode.subscribe(node, topic, self._sensor_callback(topic))
         rosnode.subscribe(node, "/sensors/sync", self._on_sync)
         rosnode.subscribe(node, "/ground/mode_cmd", self._on_mode_cmd)
         self.ready_pub = rosnode.ready_publisher(node)
@@ -58,6 +59,9 @@ class AcsNode:
         )
 
     # -- inputs ---------------------------------------------------------------------------
+    def _sensor_callback(self, topic: str) -> Callable[[Any], None]:
+        return lambda msg: self._on_sensor(topic, msg)
+
     def _on_sensor(self, topic: str, msg: Any) -> None:
         self.buffers[topic].append(msg)
         self.received[topic] += 1

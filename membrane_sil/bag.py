@@ -8,7 +8,7 @@ from __future__ import annotations
 import struct
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 from rosbags.rosbag2 import Reader, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
@@ -17,7 +17,7 @@ from membrane_sil.topics import TOPICS, Topic
 
 INTERFACES = "membrane_sil_interfaces"
 MSG_DIR = Path(__file__).resolve().parent.parent / "ros_ws" / "src" / INTERFACES / "msg"
-BAG_VERSION = 9  # rosbag2 metadata version (Jazzy reads 8 and 9)
+BAG_VERSION: Literal[9] = 9  # rosbag2 metadata version (Jazzy reads 8 and 9)
 
 
 def make_typestore() -> Any:

@@ -8,6 +8,7 @@ time (sim time), so the bag content does not depend on delivery timing.
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from typing import Any
 
 from membrane_sil import rosnode
@@ -45,7 +46,7 @@ class Recorder:
             self.node.create_subscription(
                 rosnode.msg_class(topic.msgtype),
                 topic.name,
-                lambda raw, name=topic.name: self._on_raw(name, raw),
+                self._raw_callback(topic.name),
                 rosnode.qos_for(topic),
                 raw=True,
             )
@@ -55,6 +56,9 @@ class Recorder:
         ready.publish(msg)
         self._thread = threading.Thread(target=self._spin, name="recorder", daemon=True)
         self._thread.start()
+
+    def _raw_callback(self, name: str) -> Callable[[bytes], None]:
+        return lambda raw: self._on_raw(name, raw)
 
     def _spin(self) -> None:
         try:

@@ -57,6 +57,7 @@ def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str
             "lockstep": d["lockstep"],
             "orbit": d["orbit"],
             "initial": d["initial"],
+            "environment": d["environment"],
         },
         SENSORS: common | scn.node_params["sensors"] | {"seed": scn.seed},
         ACS: common | scn.node_params["acs"] | {"period_s": d["lockstep"]["period_s"]},
@@ -155,7 +156,7 @@ def run_scenario(
         recorder = Recorder(writer, did, int(scn.data["record"]["truth_decimation"]))
         env = graph_environment(did)
         procs: dict[str, subprocess.Popen[bytes]] = {}
-        logs = {}
+        logs: dict[str, Any] = {}
         try:
             for node, module in NODE_MODULES.items():
                 logs[node] = open(out / "logs" / f"{node}.log", "wb")

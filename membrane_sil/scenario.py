@@ -40,6 +40,16 @@ class ScenarioError(ValueError):
     """A scenario file or override is invalid; the message names the key."""
 
 
+def _iso_date(v: Any) -> bool:
+    from datetime import datetime
+
+    try:
+        datetime.fromisoformat(str(v).replace("Z", "+00:00"))
+    except ValueError:
+        return False
+    return True
+
+
 def _positive(v: Any) -> bool:
     return v > 0
 
@@ -58,6 +68,8 @@ CONSTRAINTS: dict[str, tuple[Callable[[Any], bool], str]] = {
     "orbit.phase_deg": (lambda v: -360.0 <= v <= 360.0, "must be in [-360, 360] deg"),
     "initial.tilt_deg": (lambda v: 0.0 <= v <= 90.0, "must be in [0, 90] deg"),
     "initial.spin_rate_radps": (lambda v: 0.0 <= v <= 1.0, "must be in [0, 1] rad/s"),
+    "environment.epoch_utc": (_iso_date, "must be an ISO 8601 date-time, e.g. 2026-03-20T12:00:00"),
+    "environment.shadow_earth_radius_m": (lambda v: 6.0e6 <= v <= 6.5e6, "must be in [6.0e6, 6.5e6] m"),
     "plant_model": (
         lambda v: v in PLANT_MODELS and plant_param_file(v).is_file(),
         f"must be one of {', '.join(PLANT_MODELS)} with its file in sim_node/params/",
@@ -214,7 +226,7 @@ def load_scenario(path: str | Path, sets: list[str] | tuple[str, ...] = ()) -> S
         _deep_update(raw, _nest(key, value))
 
     defaults = P.load_yaml(DEFAULTS_FILE)
-    sections = {"plant": {}} | {s: {} for s in NODE_PARAM_FILES}
+    sections: dict[str, Any] = {"plant": {}} | {s: {} for s in NODE_PARAM_FILES}
     top_defaults = dict(defaults) | sections
     merge_checked(top_defaults, raw)  # unknown top-level keys and types, before anything else
     data = merge_checked(defaults, {k: v for k, v in raw.items() if k not in sections})

@@ -23,6 +23,10 @@ orbit:                     # circular Keplerian orbit (thesis Table 4-1)
   raan_deg: 0.0
   phase_deg: 0.0
 
+environment:
+  epoch_utc: "2026-03-20T12:00:00"   # UTC at sim time 0: Sun direction (sensors, eclipse)
+  shadow_earth_radius_m: 6378137.0   # cylindrical shadow radius (WGS-84 equatorial)
+
 initial:
   tilt_deg: 10.0            # spin axis tilt from the orbit normal about the orbit-plane x axis
   spin_rate_radps: 0.1      # thesis erratum: Table 4-1 prints 0.01; everything else needs 0.1

@@ -13,7 +13,8 @@ import numpy as np
 
 from membrane_sil import rosnode
 from membrane_sil.topics import GRAPH_NODES, SENSOR_TOPICS, SENSORS
-from sensors_node.standin import Measurement, StandinSensorSuite, TruthSample
+from sensors_node.standin import StandinSensorSuite
+from sensors_node.types import Measurement, TruthSample
 
 TOPIC_OF = {
     "gyro": "/sensors/imu",
@@ -33,6 +34,10 @@ def _quat(q_msg: Any, q: Any) -> None:
     q_msg.x, q_msg.y, q_msg.z, q_msg.w = (float(c) for c in q)
 
 
+def _v(m: Any) -> np.ndarray:
+    return np.array([m.x, m.y, m.z])
+
+
 def truth_sample(msg: Any) -> TruthSample:
     q = msg.hub_attitude_eci
     w, r, v, b = msg.hub_angular_velocity_body, msg.position_eci, msg.velocity_eci, msg.magnetic_field_body
@@ -44,6 +49,14 @@ def truth_sample(msg: Any) -> TruthSample:
         velocity_eci=np.array([v.x, v.y, v.z]),
         magnetic_field_body=np.array([b.x, b.y, b.z]),
         membrane_positions_body=np.asarray(msg.membrane_positions_body, dtype=float).reshape(-1, 3),
+        sun_direction_eci=np.array(
+            [msg.sun_direction_eci.x, msg.sun_direction_eci.y, msg.sun_direction_eci.z]
+        ),
+        in_eclipse=bool(msg.in_eclipse),
+        mtq_dipole_applied=np.array(
+            [msg.mtq_dipole_applied.x, msg.mtq_dipole_applied.y, msg.mtq_dipole_applied.z]
+        ),
+        loop_currents_applied=np.asarray(msg.loop_currents_applied, dtype=float),
     )
 
 

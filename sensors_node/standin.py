@@ -6,34 +6,16 @@ ROS-free: takes a `TruthSample`, returns the measurements due at that step.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from membrane_sil import quaternion as Q
+from sensors_node.types import Measurement, TruthSample
 
 FloatArray = NDArray[np.float64]
 SENSORS = ("gyro", "star_tracker", "magnetometer", "gps", "membrane_camera")
-
-
-@dataclass(frozen=True)
-class TruthSample:
-    time_ns: int
-    hub_attitude_eci: FloatArray
-    hub_angular_velocity_body: FloatArray
-    position_eci: FloatArray
-    velocity_eci: FloatArray
-    magnetic_field_body: FloatArray
-    membrane_positions_body: FloatArray  # (n, 3)
-
-
-@dataclass(frozen=True)
-class Measurement:
-    sensor: str
-    time_ns: int  # measurement time (header.stamp)
-    value: dict[str, Any]
 
 
 class StandinSensorSuite:

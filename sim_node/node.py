@@ -20,6 +20,7 @@ from rclpy.duration import Duration
 from membrane_sil import rosnode, simtime
 from membrane_sil.params import load_yaml
 from membrane_sil.topics import GRAPH_NODES, SIM
+from sim_node import sun
 from sim_node.plant_factory import make_plant
 from sim_node.plant_interface import PlantStateError, PlantTruth
 from sim_node.stepper import Stepper
@@ -56,6 +57,9 @@ class SimNode:
         plant_params = load_yaml(cfg["plant_file"])
         plant = make_plant(cfg["plant_model"], plant_params, cfg["orbit"], cfg["initial"])
         self.stepper = Stepper(plant, self.period_ns * 1e-9, float(cfg["duration_s"]))
+        env = cfg["environment"]
+        self.epoch_jd = sun.parse_epoch(str(env["epoch_utc"]))
+        self.shadow_radius_m = float(env["shadow_earth_radius_m"])
         self.executor = rosnode.SingleThreadedExecutor()
         self.executor.add_node(node)
         self.endpoints = rosnode.Endpoints(node, ["/clock", "/truth/state", "/sim/diagnostics"])
@@ -112,6 +116,9 @@ class SimNode:
         _vec(m.magnetic_field_eci, truth.magnetic_field_eci)
         _vec(m.magnetic_field_body, truth.magnetic_field_body)
         _vec(m.spin_axis_eci, truth.spin_axis_eci)
+        sun_eci = sun.sun_direction_eci(self.epoch_jd + t_ns * 1e-9 / 86400.0)
+        _vec(m.sun_direction_eci, sun_eci)
+        m.in_eclipse = sun.in_cylindrical_shadow(truth.position_eci, sun_eci, self.shadow_radius_m)
         m.particle_count = int(truth.membrane_positions_body.shape[0])
         m.membrane_positions_body = _doubles(truth.membrane_positions_body.ravel())
         _vec(m.mtq_dipole_applied, self.stepper.applied.mtq_dipole_body)
@@ -209,7 +216,8 @@ class SimNode:
                         del self.pending[s]
                 if cmd is not None:
                     reason = self.stepper.accept_command(
-                        [cmd.mtq_dipole.x, cmd.mtq_dipole.y, cmd.mtq_dipole.z], list(cmd.loop_currents)
+                        np.array([cmd.mtq_dipole.x, cmd.mtq_dipole.y, cmd.mtq_dipole.z]),
+                        np.asarray(cmd.loop_currents, dtype=float),
                     )
                     if reason:
                         self.log.error(f"actuator command rejected at step {self.stepper.step}: {reason}")

@@ -31,6 +31,8 @@ def truth(ts, step: int):
         magnetic_field_eci=v,
         magnetic_field_body=v,
         spin_axis_eci=v,
+        sun_direction_eci=v,
+        in_eclipse=False,
         particle_count=2,
         membrane_positions_body=np.arange(6, dtype=np.float64),
         mtq_dipole_applied=v,

@@ -26,6 +26,10 @@ geometry_msgs/Vector3 magnetic_field_body
 # Spin axis (body +z) as a unit vector in eci.
 geometry_msgs/Vector3 spin_axis_eci
 
+# Unit vector from the Earth centre to the Sun, eci; true when the CM is in the Earth's shadow.
+geometry_msgs/Vector3 sun_direction_eci
+bool in_eclipse
+
 # Membrane particles: count and positions from the system CM in body axes, m,
 # flattened (x0, y0, z0, x1, ...). Particle order is documented in docs/plant.md.
 uint32 particle_count
