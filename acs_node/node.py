@@ -37,7 +37,7 @@ class AcsNode:
         self.log = node.get_logger()
         self.fs = FlightSoftware(cfg, float(cfg["period_s"]))
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
-        self.executor = rosnode.SingleThreadedExecutor()
+        self.executor = rosnode.make_executor()
         self.executor.add_node(node)
         self.endpoints = rosnode.Endpoints(
             node, ["/acs/actuator_cmd", "/acs/status", "/acs/attitude_estimate", "/acs/mode_ack"]

@@ -30,7 +30,7 @@ class GroundNode:
         self.log = node.get_logger()
         self.timeline = parse_timeline(cfg.get("timeline", []))
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
-        self.executor = rosnode.SingleThreadedExecutor()
+        self.executor = rosnode.make_executor()
         self.executor.add_node(node)
         self.endpoints = rosnode.Endpoints(node, ["/ground/mode_cmd"])
         self.acks: dict[int, list[Any]] = {}

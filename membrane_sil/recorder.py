@@ -32,7 +32,7 @@ class Recorder:
             context=self.context, domain_id=domain_id, signal_handler_options=rosnode.SignalHandlerOptions.NO
         )
         self.node = rclpy.create_node(RECORDER, context=self.context)
-        self.executor = rosnode.SingleThreadedExecutor(context=self.context)
+        self.executor = rosnode.make_executor(self.context)
         self.executor.add_node(self.node)
         self.lock = threading.Lock()
         self.clock_ns = 0

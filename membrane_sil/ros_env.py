@@ -13,6 +13,8 @@ from collections.abc import Mapping
 from pathlib import Path
 
 DISCOVERY_RANGE = "LOCALHOST"
+FASTDDS_PROFILE = Path(__file__).resolve().parent / "fastdds_profile.xml"
+_PROFILE_VARS = ("FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE")
 
 
 def venv_prefix() -> Path:
@@ -25,6 +27,8 @@ def ensure_localhost_discovery() -> None:
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = DISCOVERY_RANGE
     os.environ.pop("ROS_LOCALHOST_ONLY", None)  # deprecated, and it overrides the range
     os.environ.setdefault("AMENT_PREFIX_PATH", str(venv_prefix()))
+    for var in _PROFILE_VARS:
+        os.environ[var] = str(FASTDDS_PROFILE)
 
 
 def graph_environment(domain_id: int, base: Mapping[str, str] | None = None) -> dict[str, str]:
@@ -37,4 +41,6 @@ def graph_environment(domain_id: int, base: Mapping[str, str] | None = None) -> 
     env["ROS_DOMAIN_ID"] = str(domain_id)
     env.setdefault("AMENT_PREFIX_PATH", str(venv_prefix()))
     env["PYTHONUNBUFFERED"] = "1"
+    for var in _PROFILE_VARS:
+        env[var] = str(FASTDDS_PROFILE)
     return env

@@ -81,6 +81,19 @@ def init(argv: list[str] | None = None) -> tuple[StopFlag, list[str]]:
     return StopFlag().install(), rclpy.utilities.remove_ros_args(args)
 
 
+def make_executor(context: Any = None) -> Any:
+    """The executor every node uses: rclpy's EventsExecutor (C++ dispatch; it halved the recorder's CPU
+    time against SingleThreadedExecutor in one 60 s run here). MEMBRANE_SIL_EXECUTOR=single selects
+    the SingleThreadedExecutor."""
+    import os
+
+    if os.environ.get("MEMBRANE_SIL_EXECUTOR", "events") == "events":
+        from rclpy.experimental import EventsExecutor
+
+        return EventsExecutor(context=context)
+    return SingleThreadedExecutor(context=context) if context is not None else SingleThreadedExecutor()
+
+
 def sim_time_override() -> list[Parameter]:
     return [Parameter("use_sim_time", Parameter.Type.BOOL, True)]
 

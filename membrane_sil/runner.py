@@ -183,6 +183,13 @@ def run_scenario(
             recorder.close()
             for s, h in old_handlers.items():
                 signal.signal(s, h)
+    import resource
+
+    own = resource.getrusage(resource.RUSAGE_SELF)
+    usage["sil (recorder)"] = {
+        "cpu_s": round(own.ru_utime + own.ru_stime, 3),
+        "max_rss_mb": round(own.ru_maxrss / 1024, 1),
+    }
     diag = recorder.sim_diagnostics
     if stop["signal"]:
         exit_status, code = "interrupted", EXIT_INTERRUPTED

@@ -65,7 +65,7 @@ class SensorsNode:
         self.node, self.stop = node, stop
         self.suite = StandinSensorSuite(cfg, int(cfg["seed"]))
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
-        self.executor = rosnode.SingleThreadedExecutor()
+        self.executor = rosnode.make_executor()
         self.executor.add_node(node)
         self.endpoints = rosnode.Endpoints(node, [*SENSOR_TOPICS, "/sensors/sync"])
         self.counts = dict.fromkeys(SENSOR_TOPICS, 0)

@@ -60,7 +60,7 @@ class SimNode:
         env = cfg["environment"]
         self.epoch_jd = sun.parse_epoch(str(env["epoch_utc"]))
         self.shadow_radius_m = float(env["shadow_earth_radius_m"])
-        self.executor = rosnode.SingleThreadedExecutor()
+        self.executor = rosnode.make_executor()
         self.executor.add_node(node)
         self.endpoints = rosnode.Endpoints(node, ["/clock", "/truth/state", "/sim/diagnostics"])
         self.pending: dict[int, Any] = {}
