@@ -31,6 +31,17 @@ def ensure_localhost_discovery() -> None:
         os.environ[var] = str(FASTDDS_PROFILE)
 
 
+def die_with_parent() -> None:
+    """Popen preexec_fn: the child gets SIGTERM when the process that started it dies (Linux
+    prctl PR_SET_PDEATHSIG), so a killed `sil` or test never leaves nodes running in its domain."""
+    import ctypes
+    import signal
+
+    libc = ctypes.CDLL("libc.so.6", use_errno=True)
+    PR_SET_PDEATHSIG = 1
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
+
+
 def graph_environment(domain_id: int, base: Mapping[str, str] | None = None) -> dict[str, str]:
     """Environment for a child process of a run in ROS domain `domain_id`."""
     if not 0 <= domain_id <= 232:

@@ -54,6 +54,8 @@ def msg_class(msgtype: str) -> Any:
 
 
 def qos_for(topic: Topic) -> QoSProfile:
+    if topic.latched:
+        return READY_QOS
     return LOCKSTEP_QOS if topic.lockstep else EVENT_QOS
 
 
@@ -138,6 +140,15 @@ class Endpoints:
             if pub.get_subscription_count() < need:
                 missing.append(f"{name} ({pub.get_subscription_count()}/{need})")
         return missing
+
+    def surplus(self, active_nodes: list[str] | tuple[str, ...]) -> list[str]:
+        """Publishers with more subscribers than this graph has (a foreign graph in the domain)."""
+        extra = []
+        for name, pub in self.pubs.items():
+            need = expected_subscribers(BY_NAME[name], active_nodes)
+            if name != "/clock" and pub.get_subscription_count() > need:
+                extra.append(f"{name} ({pub.get_subscription_count()} subscribers, expected {need})")
+        return extra
 
 
 def subscribe(node: Node, name: str, callback: Callable[[Any], None]) -> Any:

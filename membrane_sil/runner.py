@@ -21,7 +21,7 @@ from typing import Any, TextIO
 
 from membrane_sil import params as P
 from membrane_sil.commands import MODE_NAMES
-from membrane_sil.ros_env import ensure_localhost_discovery, graph_environment
+from membrane_sil.ros_env import die_with_parent, ensure_localhost_discovery, graph_environment
 from membrane_sil.scenario import Scenario
 from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
 
@@ -174,6 +174,7 @@ def run_scenario(
                     stderr=subprocess.STDOUT,
                     stdin=subprocess.DEVNULL,
                     start_new_session=True,  # a terminal's Ctrl-C reaches sil only; sil stops the nodes
+                    preexec_fn=die_with_parent,
                 )
             status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0)
         finally:

@@ -21,6 +21,7 @@ class Topic:
     publisher: str
     subscribers: tuple[str, ...]
     lockstep: bool = True  # on the per-step path: reliable, keep-all
+    latched: bool = False  # published once, transient local (late joiners get it)
 
 
 _ALL_SIM_TIME = (SENSORS, ACS, GROUND, RECORDER)
@@ -28,6 +29,14 @@ _ALL_SIM_TIME = (SENSORS, ACS, GROUND, RECORDER)
 TOPICS: tuple[Topic, ...] = (
     Topic("/clock", "rosgraph_msgs/msg/Clock", SIM, _ALL_SIM_TIME),
     Topic("/truth/state", "membrane_sil_interfaces/msg/TruthState", SIM, (SENSORS, RECORDER)),
+    Topic(
+        "/truth/membrane_reference",
+        "membrane_sil_interfaces/msg/MembraneReference",
+        SIM,
+        (RECORDER,),
+        lockstep=False,
+        latched=True,
+    ),
     Topic("/sim/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", SIM, (RECORDER,)),
     Topic("/sensors/imu", "sensor_msgs/msg/Imu", SENSORS, (ACS, RECORDER)),
     Topic("/sensors/magnetometer", "sensor_msgs/msg/MagneticField", SENSORS, (ACS, RECORDER)),

@@ -10,6 +10,8 @@ k+1. A command that does not arrive within `lockstep.timeout_s` is a counted, lo
 from __future__ import annotations
 
 import array
+import math
+import os
 import sys
 import time
 from typing import Any
@@ -17,7 +19,7 @@ from typing import Any
 import numpy as np
 from rclpy.duration import Duration
 
-from membrane_sil import rosnode, simtime
+from membrane_sil import membrane_layout, rosnode, simtime
 from membrane_sil.params import load_yaml
 from membrane_sil.topics import GRAPH_NODES, SIM
 from sim_node import sun
@@ -62,7 +64,9 @@ class SimNode:
         self.shadow_radius_m = float(env["shadow_earth_radius_m"])
         self.executor = rosnode.make_executor()
         self.executor.add_node(node)
-        self.endpoints = rosnode.Endpoints(node, ["/clock", "/truth/state", "/sim/diagnostics"])
+        self.endpoints = rosnode.Endpoints(
+            node, ["/clock", "/truth/state", "/truth/membrane_reference", "/sim/diagnostics"]
+        )
         self.pending: dict[int, Any] = {}
         rosnode.subscribe(node, "/acs/actuator_cmd", self._on_command)
         self.ready: set[str] = set()
@@ -99,6 +103,26 @@ class SimNode:
             )
         return ok
 
+    def foreign_endpoints(self) -> list[str]:
+        """Endpoints beyond this graph's: another graph shares the domain (its readers would never
+        keep up with ours, and its nodes would answer our steps). Checked before the first step."""
+        extra = self.endpoints.surplus(self.active_nodes)
+        publishers = self.node.count_publishers("/truth/state")
+        if publishers > 1:
+            extra.append(f"/truth/state has {publishers} publishers")
+        return extra
+
+    def _refuse_foreign_graph(self) -> bool:
+        """Checked before the first step and once per sim second (discovery can lag by ~2 s)."""
+        foreign = self.foreign_endpoints()
+        if not foreign:
+            return False
+        domain = os.environ.get("ROS_DOMAIN_ID", "0")
+        self.log.error(f"ROS domain {domain} is shared with another graph, refusing to run: {foreign}")
+        self.exit_status = "foreign_graph_in_domain"
+        self.publish_diagnostics(final=True)
+        return True
+
     # -- publishing -------------------------------------------------------------------------
     def publish_state(self, truth: PlantTruth) -> None:
         t_ns = self.stepper.step * self.period_ns
@@ -126,6 +150,25 @@ class SimNode:
         m.rejected_commands = self.stepper.counters.rejected_commands
         m.energy_j = float(truth.energy_j)
         self.endpoints.pubs["/truth/state"].publish(m)
+
+    def publish_reference(self) -> None:
+        from membrane_sil_interfaces.msg import MembraneReference
+
+        plant = self.stepper.plant
+        reference = getattr(plant, "membrane_reference_body", None)
+        cells = round(math.sqrt(2 * plant.particle_count - 1) - 1) // 2  # (n+1)^2 + n^2 particles
+        size = float(getattr(plant, "membrane_size_m", 15.0))
+        if reference is None:
+            reference = membrane_layout.design_positions(cells, size)
+        m = MembraneReference()
+        m.header.frame_id = "body"
+        m.membrane_size_m = size
+        m.cells_per_side = cells
+        m.particle_count = plant.particle_count
+        m.reference_positions_body = _doubles(np.asarray(reference).ravel())
+        m.corner_indices = [int(i) for i in membrane_layout.corner_indices(cells)]
+        m.edge_indices = [int(i) for i in membrane_layout.edge_indices(cells)]
+        self.endpoints.pubs["/truth/membrane_reference"].publish(m)
 
     def publish_diagnostics(self, final: bool) -> None:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -181,10 +224,13 @@ class SimNode:
         if not self.wait_for_graph():
             self.exit_status = "interrupted" if self.stop.stop else "startup_timeout"
             return EXIT_OK if self.stop.stop else EXIT_STARTUP
+        if self._refuse_foreign_graph():
+            return EXIT_STARTUP
         self.log.info(
             f"graph ready ({', '.join(sorted(self.ready))}); {self.stepper.step_count} steps of "
             f"{self.period_ns * 1e-9:g} s, mode {self.mode}"
         )
+        self.publish_reference()
         self.wall_start = time.monotonic()
         diag_every = max(1, round(1e9 / self.period_ns))  # about once per sim second
         rc = EXIT_OK
@@ -192,6 +238,8 @@ class SimNode:
             while not self.stop.stop:
                 self.publish_state(self.stepper.truth())
                 if self.stepper.step % diag_every == 0:
+                    if self._refuse_foreign_graph():
+                        return EXIT_STARTUP
                     self.publish_diagnostics(final=False)
                 if self.stepper.finished:
                     self.exit_status = "completed"

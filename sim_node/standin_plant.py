@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from membrane_sil import membrane_layout
 from membrane_sil import quaternion as Q
 from sim_node.plant_interface import ActuatorInput, FloatArray, PlantStateError, PlantTruth
 
@@ -62,13 +63,17 @@ class StandinPlant:
         self._last = ActuatorInput(np.zeros(3), np.zeros(len(self._loop_area)))
 
     def _membrane_rest_positions(self) -> FloatArray:
-        n = int(self._p["grid_points"])
-        half = 0.5 * float(self._p["membrane_size_m"])
-        g = np.linspace(-half, half, n)
-        corners = [(x, y, 0.0) for x in g for y in g]
-        c = 0.5 * (g[:-1] + g[1:])
-        centres = [(x, y, 0.0) for x in c for y in c]
-        return np.array(corners + centres, dtype=float)
+        return membrane_layout.design_positions(
+            int(self._p["grid_points"]) - 1, float(self._p["membrane_size_m"])
+        )
+
+    @property
+    def membrane_reference_body(self) -> FloatArray:
+        return self._rest
+
+    @property
+    def membrane_size_m(self) -> float:
+        return float(self._p["membrane_size_m"])
 
     @property
     def time_s(self) -> float:

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from membrane_sil.bag import topic_counts
-from membrane_sil.ros_env import graph_environment
+from membrane_sil.ros_env import die_with_parent, graph_environment
 from membrane_sil.topics import TOPICS
 from tests.integration.helpers import (
     DEMO,
@@ -106,6 +106,7 @@ def _start(out: Path, domain: int, duration: str = "duration_s=600") -> subproce
     )
     return subprocess.Popen(
         cmd,
+        preexec_fn=die_with_parent,
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,

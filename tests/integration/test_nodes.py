@@ -6,12 +6,13 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from membrane_sil import params as P
-from membrane_sil.ros_env import graph_environment
+from membrane_sil.ros_env import die_with_parent, graph_environment
 from membrane_sil.runner import NODE_MODULES, node_parameters
 from membrane_sil.scenario import load_scenario
 from membrane_sil.topics import ACS, RECORDER, SENSORS, SIM
@@ -24,7 +25,7 @@ def _write_params(tmp_path: Path, active: list[str], *sets: str) -> dict[str, Pa
     scn = load_scenario(DEMO, list(sets))
     import yaml
 
-    (tmp_path / "params").mkdir(exist_ok=True)
+    (tmp_path / "params").mkdir(parents=True, exist_ok=True)
     (tmp_path / "params" / "plant.yaml").write_text(yaml.safe_dump(scn.plant_params))
     files = {}
     for node, cfg in node_parameters(scn, tmp_path, active).items():
@@ -35,16 +36,33 @@ def _write_params(tmp_path: Path, active: list[str], *sets: str) -> dict[str, Pa
     return files
 
 
+_STARTED: list[subprocess.Popen[str]] = []
+
+
+@pytest.fixture(autouse=True)
+def _no_leftover_processes() -> Iterator[None]:
+    """A failing test must not leave nodes running in a domain the next test may be given."""
+    yield
+    while _STARTED:
+        p = _STARTED.pop()
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+
+
 def _launch(node: str, files: dict[str, Path], domain: int) -> subprocess.Popen[str]:
     cmd = [sys.executable, "-m", NODE_MODULES[node], "--ros-args", "--params-file", str(files[node])]
-    return subprocess.Popen(
+    p = subprocess.Popen(
         cmd,
         env=graph_environment(domain),
         cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.STDOUT,
         text=True,
+        preexec_fn=die_with_parent,
     )
+    _STARTED.append(p)
+    return p
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
@@ -82,3 +100,17 @@ def test_missing_commands_are_counted_not_silent(tmp_path: Path, ros_domain: int
     finally:
         probe.close()
     assert ACS not in active
+
+
+def test_a_foreign_graph_in_the_domain_is_refused(tmp_path: Path, ros_domain: int) -> None:
+    """A node left over in the run's domain would read our topics; the sim refuses to start."""
+    from tests.integration.helpers import sil_run
+
+    files = _write_params(tmp_path / "stale", [SENSORS])
+    _launch(SENSORS, files, ros_domain)
+    time.sleep(2.0)
+    rc, output, s = sil_run(tmp_path / "run", ros_domain, "duration_s=60")
+    assert rc == 1, output
+    assert s["exit_status"] == "foreign_graph_in_domain"
+    log = (tmp_path / "run" / "logs" / "sim_node.log").read_text()
+    assert f"ROS domain {ros_domain} is shared with another graph" in log

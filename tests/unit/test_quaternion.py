@@ -51,3 +51,16 @@ def test_shuster_boundary_is_conjugate() -> None:
 def test_normalize_rejects_zero() -> None:
     with pytest.raises(ValueError):
         Q.normalize([0, 0, 0, 0])
+
+
+def test_membrane_layout() -> None:
+    from membrane_sil import membrane_layout as L
+
+    p = L.design_positions()
+    assert p.shape == (221, 3) == (L.particle_count(), 3)
+    np.testing.assert_allclose(
+        p[L.corner_indices()], [[-7.5, -7.5, 0], [7.5, -7.5, 0], [-7.5, 7.5, 0], [7.5, 7.5, 0]]
+    )
+    np.testing.assert_allclose(p[1], [-6.0, -7.5, 0.0])  # j runs along x
+    np.testing.assert_allclose(p[121], [-6.75, -6.75, 0.0])  # first cell centre
+    assert len(L.edge_indices()) == 40
