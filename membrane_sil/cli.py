@@ -24,7 +24,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from membrane_sil.runner import run_scenario
 
     try:
-        result = run_scenario(scn, args.out, domain_id=args.domain_id, progress=not args.quiet)
+        result = run_scenario(
+            scn, args.out, domain_id=args.domain_id, progress=not args.quiet, report=not args.no_report
+        )
     except FileExistsError as e:
         print(f"sil run: {e}", file=sys.stderr)
         return 2
@@ -37,6 +39,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print(f"  bag:     {s['bag']}")
     print(f"  summary: {result.out_dir / 'summary.json'}")
     print(f"  logs:    {result.out_dir / 'logs'}")
+    if "report" in s:
+        print(f"  report:  {s['report']}")
+    for key in ("metrics_error", "report_error"):
+        if key in s:
+            print(f"sil run: WARNING: {key}: {s[key]}")
     if s["lockstep_misses"]:
         print(
             f"sil run: WARNING: {s['lockstep_misses']} lockstep misses (commands held); see logs/sim_node.log"
@@ -56,6 +63,18 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_report(args: argparse.Namespace) -> int:
+    from membrane_sil.report import make_report
+
+    try:
+        path = make_report(args.run_dir)
+    except (FileNotFoundError, ValueError) as e:
+        print(f"sil report: {e}", file=sys.stderr)
+        return 2
+    print(f"sil report: {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sil", description="membrane_sil software-in-the-loop runner")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -69,12 +88,16 @@ def build_parser() -> argparse.ArgumentParser:
         "--domain-id", type=int, default=None, help="ROS domain (default: a free one is reserved)"
     )
     run.add_argument("--quiet", action="store_true", help="no progress display")
+    run.add_argument("--no-report", action="store_true", help="skip the plots and report.html")
     run.set_defaults(func=_cmd_run)
     check = sub.add_parser("check", help="validate a scenario without running it")
     check.add_argument("scenario")
     check.add_argument("--set", action="append", metavar="KEY=VALUE")
     check.add_argument("-v", "--verbose", action="store_true", help="print the merged scenario")
     check.set_defaults(func=_cmd_check)
+    report = sub.add_parser("report", help="plots and report.html of a finished run directory")
+    report.add_argument("run_dir", help="directory written by `sil run --out`")
+    report.set_defaults(func=_cmd_report)
     return parser
 
 

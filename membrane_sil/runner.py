@@ -118,6 +118,7 @@ def run_scenario(
     domain_id: int | None = None,
     progress: bool = True,
     stream: TextIO = sys.stderr,
+    report: bool = True,
 ) -> RunResult:
     ensure_localhost_discovery()
     out = Path(out_dir).resolve()
@@ -226,8 +227,34 @@ def run_scenario(
         "message_counts": dict(writer.counts),
         "recorder_error": recorder.error,
     }
+    summary |= _truth_metrics(scn, bag_path)
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    if report:
+        try:
+            from membrane_sil.report import make_report
+
+            summary["report"] = str(make_report(out))
+        except Exception as e:  # a failed plot must not lose the run's results
+            summary["report_error"] = f"{type(e).__name__}: {e}"
+        (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return RunResult(code, summary, out, codes)
+
+
+def _truth_metrics(scn: Scenario, bag: Path) -> dict[str, Any]:
+    """The convergence metrics, computed from the recorded truth (not from what the ACS believes)."""
+    from membrane_sil import analysis
+
+    limits = scn.node_params["acs"]["limits"]
+    try:
+        data = analysis.load_run(bag)
+        return analysis.metrics(
+            data,
+            float(scn.data["metrics"]["convergence_threshold_deg"]),
+            float(limits["mtq_dipole_am2"]),
+            float(limits["loop_current_a"]),
+        )
+    except Exception as e:
+        return {"metrics_error": f"{type(e).__name__}: {e}"}
 
 
 def _monitor(

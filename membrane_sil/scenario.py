@@ -70,6 +70,7 @@ CONSTRAINTS: dict[str, tuple[Callable[[Any], bool], str]] = {
     "initial.spin_rate_radps": (lambda v: 0.0 <= v <= 1.0, "must be in [0, 1] rad/s"),
     "environment.epoch_utc": (_iso_date, "must be an ISO 8601 date-time, e.g. 2026-03-20T12:00:00"),
     "environment.shadow_earth_radius_m": (lambda v: 6.0e6 <= v <= 6.5e6, "must be in [6.0e6, 6.5e6] m"),
+    "metrics.convergence_threshold_deg": (_positive, "must be > 0"),
     "plant_model": (
         lambda v: v in PLANT_MODELS and plant_param_file(v).is_file(),
         f"must be one of {', '.join(PLANT_MODELS)} with its file in sim_node/params/",

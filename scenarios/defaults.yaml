@@ -32,5 +32,8 @@ initial:
   spin_rate_radps: 0.1      # thesis erratum: Table 4-1 prints 0.01; everything else needs 0.1
   transverse_rate_radps: [0.0, 0.0]   # extra body x, y rate (tumble), rad/s
 
+metrics:
+  convergence_threshold_deg: 0.1   # convergence_time_s: first time the pointing error stays below this
+
 record:
   truth_decimation: 1      # record every n-th /truth/state (1 = all)

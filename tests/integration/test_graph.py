@@ -58,6 +58,27 @@ def test_lockstep_run_keeps_every_step(tmp_path: Path, ros_domain: int) -> None:
     applied = [(m.mtq_dipole_applied.x, m.mtq_dipole_applied.y, m.mtq_dipole_applied.z) for m in truth[1:]]
     sent = [(m.mtq_dipole.x, m.mtq_dipole.y, m.mtq_dipole.z) for m in commands[:-1]]
     assert applied == sent  # state k+1 was integrated with exactly the command stamped k
+    for key in (
+        "pointing_error_final_deg",
+        "pointing_error_max_deg",
+        "convergence_time_s",
+        "corner_displacement_max_m",
+        "actuator_saturation_time_s",
+        "mode_changes",
+    ):
+        assert key in s, key
+    assert s["mode_changes"] == 1
+    report = Path(s["report"])
+    assert report.stat().st_size > 10_000  # html with the plots embedded
+    for png in (
+        "pointing_error",
+        "euler_angles",
+        "corner_displacement",
+        "actuators",
+        "modes",
+        "estimator_error",
+    ):
+        assert (report.parent / f"{png}.png").stat().st_size > 5_000
     acks = [m for _, m in messages(bag, "/acs/mode_ack")]
     assert [(a.command_id, a.accepted, a.executed) for a in acks] == [(1, True, False), (1, True, True)]
 

@@ -1,0 +1,218 @@
+"""Run analysis from a recorded bag: the truth-based metrics of summary.json and the report's series.
+
+ROS-free. Everything that judges pointing comes from /truth/* (what really happened), with the
+target taken from the ACS status (what was commanded); the estimator is judged against truth.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from membrane_sil import quaternion as Q
+from membrane_sil.bag import read_messages
+
+FloatArray = NDArray[np.float64]
+
+
+def _v(m: Any) -> list[float]:
+    return [m.x, m.y, m.z]
+
+
+def _t(header: Any) -> float:
+    return header.stamp.sec + header.stamp.nanosec * 1e-9
+
+
+@dataclass
+class RunData:
+    truth_t: FloatArray  # (N,) s
+    hub_attitude_eci: FloatArray  # (N, 4)
+    hub_rate_body: FloatArray  # (N, 3)
+    position_eci: FloatArray  # (N, 3)
+    velocity_eci: FloatArray  # (N, 3)
+    spin_axis_eci: FloatArray  # (N, 3)
+    corner_positions_body: FloatArray  # (N, 4, 3)
+    mtq_applied: FloatArray  # (N, 3)
+    currents_applied: FloatArray  # (N, L)
+    reference_corners_body: FloatArray  # (4, 3)
+    membrane_size_m: float
+    status_t: FloatArray = field(default_factory=lambda: np.zeros(0))
+    mode: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    target_eci: FloatArray = field(default_factory=lambda: np.zeros((0, 3)))
+    estimated_error_deg: FloatArray = field(default_factory=lambda: np.zeros(0))
+    fdir_t: list[tuple[float, str]] = field(default_factory=list)
+    estimate_t: FloatArray = field(default_factory=lambda: np.zeros(0))
+    estimate_q: FloatArray = field(default_factory=lambda: np.zeros((0, 4)))
+    estimate_cov: FloatArray = field(default_factory=lambda: np.zeros((0, 6, 6)))
+    estimate_valid: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
+
+
+def load_run(bag: str | Path) -> RunData:
+    topics = ["/truth/state", "/truth/membrane_reference", "/acs/status", "/acs/attitude_estimate"]
+    truth: list[Any] = []
+    status: list[Any] = []
+    estimates: list[Any] = []
+    reference = None
+    for topic, _, m in read_messages(bag, topics):
+        if topic == "/truth/state":
+            truth.append(m)
+        elif topic == "/acs/status":
+            status.append(m)
+        elif topic == "/acs/attitude_estimate":
+            estimates.append(m)
+        else:
+            reference = m
+    if not truth:
+        raise ValueError(f"{bag}: no /truth/state messages")
+    if reference is None:
+        raise ValueError(f"{bag}: no /truth/membrane_reference message")
+    corners = np.asarray(reference.corner_indices, dtype=int)
+    ref = np.asarray(reference.reference_positions_body).reshape(-1, 3)
+    data = RunData(
+        truth_t=np.array([_t(m.header) for m in truth]),
+        hub_attitude_eci=np.array(
+            [
+                [m.hub_attitude_eci.x, m.hub_attitude_eci.y, m.hub_attitude_eci.z, m.hub_attitude_eci.w]
+                for m in truth
+            ]
+        ),
+        hub_rate_body=np.array([_v(m.hub_angular_velocity_body) for m in truth]),
+        position_eci=np.array([_v(m.position_eci) for m in truth]),
+        velocity_eci=np.array([_v(m.velocity_eci) for m in truth]),
+        spin_axis_eci=np.array([_v(m.spin_axis_eci) for m in truth]),
+        corner_positions_body=np.array(
+            [np.asarray(m.membrane_positions_body).reshape(-1, 3)[corners] for m in truth]
+        ),
+        mtq_applied=np.array([_v(m.mtq_dipole_applied) for m in truth]),
+        currents_applied=np.array([np.asarray(m.loop_currents_applied, dtype=float) for m in truth]),
+        reference_corners_body=ref[corners],
+        membrane_size_m=float(reference.membrane_size_m),
+    )
+    if status:
+        data.status_t = np.array([_t(m.header) for m in status])
+        data.mode = np.array([m.mode for m in status], dtype=np.int64)
+        data.target_eci = np.array([_v(m.target_spin_axis_eci) for m in status])
+        data.estimated_error_deg = np.array([m.pointing_error_estimated_deg for m in status])
+        last = 0
+        for m in status:
+            if m.fdir_events != last:
+                data.fdir_t.append((_t(m.header), m.last_fdir_event))
+                last = m.fdir_events
+    if estimates:
+        data.estimate_t = np.array([_t(m.header) for m in estimates])
+        data.estimate_q = np.array(
+            [[m.orientation.x, m.orientation.y, m.orientation.z, m.orientation.w] for m in estimates]
+        )
+        data.estimate_cov = np.array([np.asarray(m.covariance, dtype=float).reshape(6, 6) for m in estimates])
+        data.estimate_valid = np.array([m.valid for m in estimates], dtype=bool)
+    return data
+
+
+def target_at_truth(data: RunData) -> FloatArray:
+    """(N, 3) target spin axis in force at each truth sample (zero where the mode has none).
+
+    The status of step k carries the target the ACS used for the command applied over [t_k, t_k+1).
+    """
+    out = np.zeros_like(data.spin_axis_eci)
+    if len(data.status_t) == 0:
+        return out
+    idx = np.searchsorted(data.status_t, data.truth_t, side="right") - 1
+    ok = idx >= 0
+    out[ok] = data.target_eci[idx[ok]]
+    return out
+
+
+def pointing_error_deg(data: RunData) -> FloatArray:
+    """Angle between the true spin axis and the commanded target, deg (NaN where no target)."""
+    target = target_at_truth(data)
+    norm = np.linalg.norm(target, axis=1)
+    cosang = np.einsum("ij,ij->i", data.spin_axis_eci, target) / np.where(norm > 0, norm, 1.0)
+    err = np.degrees(np.arccos(np.clip(cosang, -1.0, 1.0)))
+    err[norm == 0] = np.nan
+    return err
+
+
+def corner_displacement_m(data: RunData) -> FloatArray:
+    """(N, 4) distance of each membrane corner from its reference position, body axes, m."""
+    return np.linalg.norm(data.corner_positions_body - data.reference_corners_body[None], axis=2)
+
+
+def orbit_plane_axes(r: FloatArray, v: FloatArray) -> FloatArray:
+    """Columns x (ascending node), y, z (orbit normal) of the thesis's orbit-plane frame, eci."""
+    h = np.cross(r, v)
+    z = h / np.linalg.norm(h)
+    node = np.cross([0.0, 0.0, 1.0], z)
+    n = float(np.linalg.norm(node))
+    x = node / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
+    return np.column_stack([x, np.cross(z, x), z])
+
+
+def euler_312_orbit_deg(data: RunData) -> FloatArray:
+    """(N, 3) thesis 3-1-2 angles alpha_ob (C_ob = R2(a2) R1(a1) R3(a3)), deg, eq. (3-41)."""
+    out = np.zeros((len(data.truth_t), 3))
+    axes = orbit_plane_axes(data.position_eci[0], data.velocity_eci[0])  # inertially fixed (Kepler)
+    for k, q in enumerate(data.hub_attitude_eci):
+        c_ob = Q.to_matrix(q).T @ axes  # body <- orbit: C_ib C_io^T
+        out[k] = [
+            math.asin(max(-1.0, min(1.0, c_ob[1, 2]))),
+            math.atan2(-c_ob[0, 2], c_ob[2, 2]),
+            math.atan2(-c_ob[1, 0], c_ob[1, 1]),
+        ]
+    return np.degrees(out)
+
+
+def estimator_error(data: RunData) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(times, attitude error rotation vectors in body axes rad (E, 3), 1-sigma (E, 3)) at estimate stamps."""
+    if len(data.estimate_t) == 0:
+        return np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3))
+    idx = np.clip(np.searchsorted(data.truth_t, data.estimate_t), 0, len(data.truth_t) - 1)
+    same = np.abs(data.truth_t[idx] - data.estimate_t) < 1e-9
+    t, err, sig = [], [], []
+    for k in np.nonzero(same & data.estimate_valid)[0]:
+        dq = Q.multiply(Q.conjugate(data.hub_attitude_eci[idx[k]]), data.estimate_q[k])
+        t.append(data.estimate_t[k])
+        err.append(Q.to_rotation_vector(dq))
+        sig.append(np.sqrt(np.clip(np.diag(data.estimate_cov[k])[:3], 0.0, None)))
+    return np.array(t), np.array(err).reshape(-1, 3), np.array(sig).reshape(-1, 3)
+
+
+def convergence_time_s(t: FloatArray, err_deg: FloatArray, threshold_deg: float) -> float | None:
+    """First time after which the error stays below the threshold to the end (None if never)."""
+    valid = ~np.isnan(err_deg)
+    if not valid.any() or not valid[-1] or err_deg[-1] >= threshold_deg:
+        return None
+    above = np.nonzero(~(err_deg < threshold_deg) & valid | ~valid)[0]
+    if len(above) == 0:
+        return float(t[0])
+    last = above[-1]
+    return float(t[last + 1]) if last + 1 < len(t) else None
+
+
+def metrics(
+    data: RunData, threshold_deg: float, mtq_limit_am2: float, current_limit_a: float
+) -> dict[str, Any]:
+    err = pointing_error_deg(data)
+    has_target = ~np.isnan(err)
+    corner = corner_displacement_m(data)
+    dt = np.diff(data.truth_t, append=data.truth_t[-1])
+    saturated = np.max(np.abs(data.mtq_applied), axis=1) >= mtq_limit_am2 * (1.0 - 1e-9)
+    if data.currents_applied.size:
+        saturated |= np.max(np.abs(data.currents_applied), axis=1) >= current_limit_a * (1.0 - 1e-9)
+    changes = int(np.count_nonzero(np.diff(data.mode))) if len(data.mode) else 0
+    return {
+        "pointing_error_final_deg": float(err[-1]) if has_target[-1] else None,
+        "pointing_error_max_deg": float(np.nanmax(err)) if has_target.any() else None,
+        "convergence_threshold_deg": threshold_deg,
+        "convergence_time_s": convergence_time_s(data.truth_t, err, threshold_deg),
+        "corner_displacement_max_m": float(corner.max()),
+        "corner_displacement_max_fraction": float(corner.max() / data.membrane_size_m),
+        "actuator_saturation_time_s": float(np.sum(dt[saturated])),
+        "mode_changes": changes,
+        "spin_rate_final_radps": float(data.hub_rate_body[-1, 2]),
+        "transverse_rate_final_radps": float(np.linalg.norm(data.hub_rate_body[-1, :2])),
+    }

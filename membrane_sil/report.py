@@ -1,0 +1,160 @@
+"""`sil report DIR`: PNG plots of a run plus one self-contained HTML page (images embedded).
+
+Pointing error, 3-1-2 Euler angles about the orbit-plane frame, membrane corner displacement,
+actuator use, the mode timeline, and the estimator's attitude error with its 3-sigma bounds.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from membrane_sil import analysis as A
+from membrane_sil.commands import MODE_NAMES
+
+
+def _figure() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_run(data: A.RunData, out: Path, threshold_deg: float) -> list[Path]:
+    plt = _figure()
+    t = data.truth_t
+    files: list[Path] = []
+
+    def save(fig: Any, name: str) -> None:
+        fig.tight_layout()
+        path = out / name
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        files.append(path)
+
+    err = A.pointing_error_deg(data)
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    ax.semilogy(t, np.where(np.isnan(err), np.nan, np.maximum(err, 1e-6)), label="truth: spin axis to target")
+    if len(data.status_t):
+        est = np.where(data.estimated_error_deg >= 0, data.estimated_error_deg, np.nan)
+        ax.semilogy(data.status_t, np.maximum(est, 1e-6), lw=0.8, alpha=0.7, label="ACS estimate")
+    ax.axhline(threshold_deg, color="k", ls="--", lw=0.8, label=f"threshold {threshold_deg:g} deg")
+    ax.set(xlabel="sim time [s]", ylabel="pointing error [deg]", title="Pointing error")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(True, which="both", alpha=0.3)
+    save(fig, "pointing_error.png")
+
+    euler = A.euler_312_orbit_deg(data)
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    ax.plot(t, euler[:, 0], label="alpha_1 (about x_o)")
+    ax.plot(t, euler[:, 1], label="alpha_2 (about y)")
+    ax.set(
+        xlabel="sim time [s]",
+        ylabel="angle [deg]",
+        title="3-1-2 Euler angles, body vs orbit plane (thesis 3-41)",
+    )
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    save(fig, "euler_angles.png")
+
+    corner = A.corner_displacement_m(data)
+    fig, ax = plt.subplots(figsize=(9, 3.6))
+    for k, name in enumerate(("P(1,1)", "P(1,11)", "P(11,1)", "P(11,11)")):
+        ax.plot(t, corner[:, k], lw=0.8, label=name)
+    ax.axhline(0.015 * data.membrane_size_m, color="r", ls="--", lw=0.8, label="1.5 % of the membrane size")
+    ax.set(xlabel="sim time [s]", ylabel="displacement [m]", title="Membrane corner displacement (body axes)")
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    save(fig, "corner_displacement.png")
+
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    for k, axis in enumerate("xyz"):
+        a1.plot(t, data.mtq_applied[:, k], lw=0.8, label=f"m_{axis}")
+    a1.set(ylabel="MTQ dipole [A m^2]", title="Actuators (as applied by the plant)")
+    a1.legend(fontsize=8)
+    a1.grid(True, alpha=0.3)
+    for k in range(data.currents_applied.shape[1]):
+        a2.plot(t, data.currents_applied[:, k], lw=0.8, label=f"loop {k + 1}")
+    a2.set(xlabel="sim time [s]", ylabel="current [A]")
+    a2.legend(fontsize=8)
+    a2.grid(True, alpha=0.3)
+    save(fig, "actuators.png")
+
+    fig, ax = plt.subplots(figsize=(9, 2.4))
+    if len(data.status_t):
+        ax.step(data.status_t, data.mode, where="post")
+    for tf, reason in data.fdir_t:
+        ax.axvline(tf, color="r", lw=0.8)
+        ax.annotate(reason[:40], (tf, 0.1), fontsize=7, color="r", rotation=90, va="bottom")
+    ax.set_yticks(list(MODE_NAMES), list(MODE_NAMES.values()))
+    ax.set(xlabel="sim time [s]", title="Mode timeline (red: FDIR events)")
+    ax.grid(True, alpha=0.3)
+    save(fig, "modes.png")
+
+    te, e, s = A.estimator_error(data)
+    fig, axes = plt.subplots(3, 1, figsize=(9, 6), sharex=True)
+    arcsec = np.degrees(1.0) * 3600.0
+    for k, axis in enumerate("xyz"):
+        ax = axes[k]
+        if len(te):
+            ax.plot(te, e[:, k] * arcsec, lw=0.6, label="error")
+            ax.plot(te, 3 * s[:, k] * arcsec, "r", lw=0.6, label="+-3 sigma")
+            ax.plot(te, -3 * s[:, k] * arcsec, "r", lw=0.6)
+        ax.set_ylabel(f"{axis} [arcsec]")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_title("Attitude estimation error (estimate vs truth, body axes)")
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel("sim time [s]")
+    save(fig, "estimator_error.png")
+    return files
+
+
+def write_html(out: Path, files: list[Path], summary: dict[str, Any]) -> Path:
+    rows = "".join(
+        f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(json.dumps(v))}</td></tr>"
+        for k, v in summary.items()
+        if not isinstance(v, dict)
+    )
+    images = "".join(
+        f"<h2>{html.escape(f.stem.replace('_', ' '))}</h2>"
+        f'<img alt="{f.stem}" src="data:image/png;base64,{base64.b64encode(f.read_bytes()).decode()}">'
+        for f in files
+    )
+    title = html.escape(f"membrane_sil run: {summary.get('scenario', '?')}")
+    page = (
+        f"<!doctype html><html><head><meta charset='utf-8'><title>{title}</title>"
+        "<style>body{font-family:sans-serif;max-width:900px;margin:auto}th{text-align:left;padding-right:1em}"
+        "img{max-width:100%}</style></head>"
+        f"<body><h1>{title}</h1><table>{rows}</table>{images}</body></html>"
+    )
+    path = out / "report.html"
+    path.write_text(page)
+    return path
+
+
+def threshold_of(run_dir: Path) -> float:
+    import yaml
+
+    scenario = yaml.safe_load((run_dir / "scenario.yaml").read_text())
+    return float(scenario["metrics"]["convergence_threshold_deg"])
+
+
+def make_report(run_dir: str | Path) -> Path:
+    """Plots and report.html in DIR/report/ from DIR/bag and DIR/summary.json."""
+    run = Path(run_dir)
+    bag = run / "bag"
+    if not (bag / "metadata.yaml").is_file():
+        raise FileNotFoundError(f"{run}: no bag (expected {bag}/metadata.yaml)")
+    data = A.load_run(bag)
+    out = run / "report"
+    out.mkdir(exist_ok=True)
+    files = plot_run(data, out, threshold_of(run))
+    summary = json.loads((run / "summary.json").read_text()) if (run / "summary.json").is_file() else {}
+    return write_html(out, files, summary)

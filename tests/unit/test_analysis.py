@@ -1,0 +1,63 @@
+import math
+
+import numpy as np
+import pytest
+
+from membrane_sil import analysis as A
+from membrane_sil import quaternion as Q
+
+
+def test_convergence_time() -> None:
+    t = np.arange(10.0)
+    err = np.array([np.nan, 5, 3, 0.05, 0.2, 0.05, 0.04, 0.03, 0.02, 0.01])
+    assert A.convergence_time_s(t, err, 0.1) == 5.0
+    assert A.convergence_time_s(t, np.full(10, 0.01), 0.1) == 0.0
+    assert A.convergence_time_s(t, np.full(10, 1.0), 0.1) is None
+    err[-1] = 0.5
+    assert A.convergence_time_s(t, err, 0.1) is None
+
+
+def run_data(q_list: list[np.ndarray]) -> A.RunData:
+    n = len(q_list)
+    r = np.array([7.0e6, 0.0, 0.0])
+    v = np.array([0.0, 7.5e3 * math.cos(0.2), 7.5e3 * math.sin(0.2)])
+    q = np.array(q_list)
+    return A.RunData(
+        truth_t=np.arange(n, dtype=float),
+        hub_attitude_eci=q,
+        hub_rate_body=np.zeros((n, 3)),
+        position_eci=np.tile(r, (n, 1)),
+        velocity_eci=np.tile(v, (n, 1)),
+        spin_axis_eci=np.array([Q.rotate(x, [0, 0, 1]) for x in q]),
+        corner_positions_body=np.zeros((n, 4, 3)),
+        mtq_applied=np.zeros((n, 3)),
+        currents_applied=np.zeros((n, 4)),
+        reference_corners_body=np.zeros((4, 3)),
+        membrane_size_m=15.0,
+    )
+
+
+def test_euler_312_of_a_tilt_about_orbit_x() -> None:
+    r, v = np.array([7.0e6, 0.0, 0.0]), np.array([0.0, 7.5e3 * math.cos(0.2), 7.5e3 * math.sin(0.2)])
+    axes = A.orbit_plane_axes(r, v)
+    q_orbit = Q.from_matrix(axes)  # body = orbit frame
+    tilt = Q.from_axis_angle([1, 0, 0], math.radians(10.0))
+    spin = Q.from_axis_angle([0, 0, 1], math.radians(30.0))
+    data = run_data([q_orbit, Q.multiply(q_orbit, tilt), Q.multiply(q_orbit, spin)])
+    e = A.euler_312_orbit_deg(data)
+    np.testing.assert_allclose(e[0], [0, 0, 0], atol=1e-9)
+    np.testing.assert_allclose(e[1], [10, 0, 0], atol=1e-9)
+    np.testing.assert_allclose(e[2], [0, 0, 30], atol=1e-9)
+
+
+def test_pointing_error_uses_the_target_in_force() -> None:
+    data = run_data([Q.from_axis_angle([1, 0, 0], math.radians(a)) for a in (0.0, 2.0, 4.0)])
+    data.status_t = np.array([1.0])
+    data.target_eci = np.array([[0.0, 0.0, 1.0]])
+    data.mode = np.array([2])
+    err = A.pointing_error_deg(data)
+    assert math.isnan(err[0])
+    np.testing.assert_allclose(err[1:], [2.0, 4.0], atol=1e-9)
+    m = A.metrics(data, 0.1, 1000.0, 5.0)
+    assert m["pointing_error_final_deg"] == pytest.approx(4.0)
+    assert m["convergence_time_s"] is None
