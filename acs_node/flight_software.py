@@ -37,6 +37,7 @@ class SensorFrame:
     magnetometer: list[tuple[int, FloatArray]] = field(default_factory=list)
     gps: list[tuple[int, FloatArray, FloatArray, bool]] = field(default_factory=list)
     membrane_camera: list[tuple[int, FloatArray, FloatArray, bool]] = field(default_factory=list)
+    sun_sensor: list[tuple[int, FloatArray, bool]] = field(default_factory=list)
 
 
 @dataclass

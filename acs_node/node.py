@@ -9,20 +9,13 @@ Never subscribes to /truth/* and never imports sim_node.
 from __future__ import annotations
 
 import sys
-from collections import deque
 from collections.abc import Callable
 from typing import Any
 
-import numpy as np
-
-from acs_node.flight_software import ControlOutput, FlightSoftware, SensorFrame
+from acs_node.flight_software import ControlOutput, FlightSoftware
+from acs_node.inputs import StepAssembler, mode_request
 from membrane_sil import rosnode
-from membrane_sil.commands import ModeRequest
 from membrane_sil.topics import ACS, GRAPH_NODES, SENSOR_TOPICS
-
-
-def _v(m: Any) -> np.ndarray:
-    return np.array([m.x, m.y, m.z])
 
 
 def _vec(v: Any, a: Any) -> None:
@@ -42,15 +35,14 @@ class AcsNode:
         self.endpoints = rosnode.Endpoints(
             node, ["/acs/actuator_cmd", "/acs/status", "/acs/attitude_estimate", "/acs/mode_ack"]
         )
-        self.buffers: dict[str, deque[Any]] = {t: deque() for t in SENSOR_TOPICS}
-        self.received = dict.fromkeys(SENSOR_TOPICS, 0)
-        self.syncs: deque[Any] = deque()
+        self.steps = StepAssembler(SENSOR_TOPICS)
         for topic in SENSOR_TOPICS:
             rosnode.subscribe(node, topic, self._sensor_callback(topic))
         rosnode.subscribe(node, "/sensors/sync", self._on_sync)
         rosnode.subscribe(node, "/ground/mode_cmd", self._on_mode_cmd)
         self.ready_pub = rosnode.ready_publisher(node)
         self.last_step_ns = 0
+        self.last_step = -1  # index of the last step processed (-1: none yet)
         self._cmd, self._status, self._est, self._ack_cls = (
             ActuatorCommand(),
             AcsStatus(),
@@ -63,59 +55,21 @@ class AcsNode:
         return lambda msg: self._on_sensor(topic, msg)
 
     def _on_sensor(self, topic: str, msg: Any) -> None:
-        self.buffers[topic].append(msg)
-        self.received[topic] += 1
+        self.steps.add_sensor(topic, msg)
         self._process()
 
     def _on_sync(self, msg: Any) -> None:
-        self.syncs.append(msg)
+        self.steps.add_sync(msg)
         self._process()
 
     def _on_mode_cmd(self, msg: Any) -> None:
-        req = ModeRequest(
-            command_id=int(msg.command_id),
-            mode=int(msg.mode),
-            target_frame=int(msg.target_frame),
-            target_direction=(msg.target_direction.x, msg.target_direction.y, msg.target_direction.z),
-            target_latitude_deg=float(msg.target_latitude_deg),
-            target_longitude_deg=float(msg.target_longitude_deg),
-            target_altitude_m=float(msg.target_altitude_m),
-            execute_at_s=float(msg.execute_at_s),
-        )
-        self._publish_acks(self.fs.command(req, self.last_step_ns))
-
-    # -- one step -------------------------------------------------------------------------
-    def _complete(self, sync: Any) -> bool:
-        return all(self.received[t] >= n for t, n in zip(sync.topics, sync.published_counts, strict=True))
-
-    def _frame(self, sync: Any) -> SensorFrame:
-        frame = SensorFrame(time_ns=rosnode.stamp_ns(sync.header), step=int(sync.step))
-        consumed = {t: n for t, n in zip(sync.topics, sync.published_counts, strict=True)}
-        for topic, buf in self.buffers.items():
-            # messages of this step: everything received up to the sync's cumulative count
-            already = self.received[topic] - len(buf)
-            take = consumed.get(topic, already) - already
-            for _ in range(take):
-                m = buf.popleft()
-                t = rosnode.stamp_ns(m.header)
-                if topic == "/sensors/imu":
-                    frame.gyro.append((t, _v(m.angular_velocity)))
-                elif topic == "/sensors/star_tracker":
-                    o = m.orientation
-                    frame.star_tracker.append((t, np.array([o.x, o.y, o.z, o.w]), bool(m.valid)))
-                elif topic == "/sensors/magnetometer":
-                    frame.magnetometer.append((t, _v(m.magnetic_field)))
-                elif topic == "/sensors/gps":
-                    frame.gps.append((t, _v(m.position), _v(m.velocity), m.fix_status == m.FIX))
-                elif topic == "/sensors/membrane_camera":
-                    d = np.asarray(m.edge_displacement_body, dtype=float).reshape(-1, 3)
-                    frame.membrane_camera.append((t, np.asarray(m.particle_indices), d, bool(m.valid)))
-        return frame
+        self._publish_acks(self.fs.command(mode_request(msg), self.last_step_ns))
 
     def _process(self) -> None:
-        while self.syncs and self._complete(self.syncs[0]):
-            out = self.fs.step(self._frame(self.syncs.popleft()))
+        for frame in self.steps.frames():
+            out = self.fs.step(frame)
             self.last_step_ns = out.time_ns
+            self.last_step = out.step
             self._publish(out)
 
     def _publish(self, out: ControlOutput) -> None:
@@ -155,6 +109,7 @@ class AcsNode:
             rosnode.stamp(msg.header, self.last_step_ns)
             msg.command_id, msg.accepted, msg.reason = a.command_id, a.accepted, a.reason
             msg.executed, msg.mode = a.executed, a.mode
+            msg.received_after_step = self.last_step
             self.endpoints.pubs["/acs/mode_ack"].publish(msg)
             self.log.info(f"command {a.command_id}: {'accepted' if a.accepted else 'REJECTED'} - {a.reason}")
 

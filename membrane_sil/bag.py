@@ -67,13 +67,28 @@ class BagWriter:
             self.writer.close()
 
 
+class BagError(ValueError):
+    """A bag that is missing, foreign, truncated or corrupt; the message says which and where."""
+
+
 def read_messages(path: str | Path, topics: list[str] | None = None) -> Iterator[tuple[str, int, Any]]:
-    """(topic, stamp_ns, deserialised message) in stamp order."""
+    """(topic, stamp_ns, deserialised message) in stamp order; BagError on a bad bag."""
     ts = make_typestore()
-    with Reader(path) as reader:
-        conns = [c for c in reader.connections if topics is None or c.topic in topics]
-        for conn, t_ns, raw in reader.messages(connections=conns):
-            yield conn.topic, t_ns, ts.deserialize_cdr(raw, conn.msgtype)
+    p = Path(path)
+    if not (p / "metadata.yaml").is_file() and not p.is_file():
+        raise BagError(f"no rosbag2 bag at {p} (no metadata.yaml)")
+    count = 0
+    try:
+        with Reader(p) as reader:
+            conns = [c for c in reader.connections if topics is None or c.topic in topics]
+            for conn, t_ns, raw in reader.messages(connections=conns):
+                msg = ts.deserialize_cdr(raw, conn.msgtype)
+                count += 1
+                yield conn.topic, t_ns, msg
+    except BagError:
+        raise
+    except Exception as e:  # rosbags raises many types for foreign / truncated files
+        raise BagError(f"{p}: unreadable after {count} messages ({type(e).__name__}: {e})") from e
 
 
 def topic_counts(path: str | Path) -> dict[str, int]:

@@ -75,6 +75,44 @@ def _cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_replay(args: argparse.Namespace) -> int:
+    if args.acs:
+        from acs_node.replay import replay_acs
+
+        try:
+            report = replay_acs(args.bag, args.set or [])
+        except (ValueError, FileNotFoundError) as e:  # BagError and ScenarioError are ValueErrors
+            print(f"sil replay: {e}", file=sys.stderr)
+            return 2
+        print(report.text())
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(report.as_dict(), f, indent=2)
+        return 0 if report.identical else 1
+    from membrane_sil.replay import ReplayError, replay
+    from membrane_sil.ros_env import ensure_localhost_discovery
+
+    ensure_localhost_discovery()
+    try:
+        stats = replay(
+            args.bag,
+            args.rate,
+            args.topics,
+            args.clock,
+            delay_s=args.delay,
+            domain_id=args.domain_id,
+            wait_subscribers_s=args.wait_subscribers,
+        )
+    except ReplayError as e:
+        print(f"sil replay: {e}", file=sys.stderr)
+        return 2
+    print(
+        f"sil replay: {stats.messages} messages, {stats.bag_span_s:.2f} s of bag in {stats.wall_s:.2f} s "
+        f"(rate {args.rate:g}), max lag {stats.max_lag_s * 1e3:.1f} ms"
+    )
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sil", description="membrane_sil software-in-the-loop runner")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -95,6 +133,26 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("--set", action="append", metavar="KEY=VALUE")
     check.add_argument("-v", "--verbose", action="store_true", help="print the merged scenario")
     check.set_defaults(func=_cmd_check)
+    rep = sub.add_parser("replay", help="republish a bag at its recorded timing, or re-run the ACS on it")
+    rep.add_argument("bag", help="bag directory (DIR/bag of a run)")
+    rep.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1.0)")
+    rep.add_argument("--topics", nargs="+", help="only these topics")
+    rep.add_argument("--clock", action="store_true", help="also publish /clock from the bag stamps")
+    rep.add_argument("--domain-id", type=int, default=None, help="ROS domain (default: ROS_DOMAIN_ID or 0)")
+    rep.add_argument("--delay", type=float, default=0.5, help="seconds to wait before the first message")
+    rep.add_argument(
+        "--wait-subscribers",
+        type=float,
+        default=0.0,
+        metavar="S",
+        help="wait up to S seconds until every replayed topic has a subscriber",
+    )
+    rep.add_argument("--acs", action="store_true", help="re-run the flight software open-loop and compare")
+    rep.add_argument(
+        "--set", action="append", metavar="acs.KEY=VALUE", help="with --acs: change an ACS parameter"
+    )
+    rep.add_argument("--json", metavar="FILE", help="with --acs: write the comparison as JSON")
+    rep.set_defaults(func=_cmd_replay)
     report = sub.add_parser("report", help="plots and report.html of a finished run directory")
     report.add_argument("run_dir", help="directory written by `sil run --out`")
     report.set_defaults(func=_cmd_report)

@@ -233,6 +233,12 @@ def load_scenario(path: str | Path, sets: list[str] | tuple[str, ...] = ()) -> S
     data = merge_checked(defaults, {k: v for k, v in raw.items() if k not in sections})
     _check_constraints(data)
 
+    for owned in ("orbit", "initial"):
+        if owned in (raw.get("plant") or {}):
+            raise ScenarioError(
+                f"'plant.{owned}' is set by the scenario's top-level '{owned}' section; "
+                f"change {owned}.* instead"
+            )
     plant_file = plant_param_file(data["plant_model"])
     plant = merge_checked(P.load_yaml(plant_file) or {}, raw.get("plant", {}), "plant")
     node_params = {}

@@ -7,7 +7,7 @@ name: unnamed
 description: ""
 duration_s: 600.0          # sim time, s
 seed: 1                    # one seed for the run; each sensor derives its own generator from it
-plant_model: standin       # file in sim_node/params/ (standin = clearly marked stand-in until issue 7 lands)
+plant_model: membrane      # membrane: the thesis 221-particle plant (issue 7); standin: rigid-body stand-in (fast)
 
 lockstep:
   mode: lockstep           # lockstep | free (free-running, paced at real_time_factor)

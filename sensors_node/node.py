@@ -13,7 +13,7 @@ import numpy as np
 
 from membrane_sil import rosnode
 from membrane_sil.topics import GRAPH_NODES, SENSOR_TOPICS, SENSORS
-from sensors_node.standin import StandinSensorSuite
+from sensors_node.models import SensorSuite
 from sensors_node.types import Measurement, TruthSample
 
 TOPIC_OF = {
@@ -22,7 +22,7 @@ TOPIC_OF = {
     "magnetometer": "/sensors/magnetometer",
     "gps": "/sensors/gps",
     "membrane_camera": "/sensors/membrane_camera",
-    "sun": "/sensors/sun",
+    "sun_sensor": "/sensors/sun",
 }
 
 
@@ -63,7 +63,7 @@ def truth_sample(msg: Any) -> TruthSample:
 class SensorsNode:
     def __init__(self, node: Any, cfg: dict[str, Any], stop: rosnode.StopFlag) -> None:
         self.node, self.stop = node, stop
-        self.suite = StandinSensorSuite(cfg, int(cfg["seed"]))
+        self.suite = SensorSuite(cfg, int(cfg["seed"]))
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
         self.executor = rosnode.make_executor()
         self.executor.add_node(node)
@@ -120,6 +120,10 @@ class SensorsNode:
             _vec(msg.velocity, v["velocity"])
             msg.position_sigma_m = float(v["position_sigma_m"])
             msg.velocity_sigma_mps = float(v["velocity_sigma_mps"])
+        elif m.sensor == "sun_sensor":
+            msg.header.frame_id = "body"
+            _vec(msg.sun_direction_body, v["direction"])
+            msg.valid = bool(v["valid"])
         elif m.sensor == "membrane_camera":
             msg.header.frame_id = "body"
             msg.valid = bool(v["valid"])

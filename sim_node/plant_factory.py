@@ -15,5 +15,5 @@ def make_plant(model: str, params: dict[str, Any], orbit: dict[str, Any], initia
     if model == "membrane":
         from sim_node.plant import membrane_plant  # issue 7: the thesis's 221-particle model
 
-        return membrane_plant.create(params, orbit, initial)  # type: ignore[attr-defined, no-any-return]
+        return membrane_plant.create(params, orbit, initial)
     raise ValueError(f"unknown plant_model '{model}' (standin, membrane)")

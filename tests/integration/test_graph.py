@@ -85,12 +85,12 @@ def test_lockstep_run_keeps_every_step(tmp_path: Path, ros_domain: int) -> None:
 
 def test_same_seed_same_truth_at_two_speeds(tmp_path: Path, ros_domain: int) -> None:
     runs = []
-    for name, sets in (("a", ()), ("b", ("lockstep.max_speed=25",)), ("c", ("seed=2",))):
+    for name, sets in (("a", ()), ("b", ("lockstep.max_speed=2",)), ("c", ("seed=2",))):
         rc, output, s = sil_run(tmp_path / name, ros_domain, "duration_s=15", *sets)
         assert rc == 0, output
         runs.append([truth_tuple(m) for _, m in messages(Path(s["bag"]), "/truth/state")])
         if name == "b":
-            assert s["real_time_factor"] <= 26.0  # the speed limit was in force
+            assert s["real_time_factor"] <= 2.1  # the speed limit was in force
     assert len(runs[0]) == 151
     assert runs[0] == runs[1]  # same seed, different pace: bit-identical truth
     assert runs[0] != runs[2]  # a different seed changes the sensor noise, hence the closed loop
@@ -113,7 +113,12 @@ def test_bad_timeline_is_refused(tmp_path: Path, ros_domain: int) -> None:
 
 def test_free_running_mode_is_paced(tmp_path: Path, ros_domain: int) -> None:
     rc, output, s = sil_run(
-        tmp_path / "free", ros_domain, "duration_s=10", "lockstep.mode=free", "lockstep.real_time_factor=5.0"
+        tmp_path / "free",
+        ros_domain,
+        "duration_s=10",
+        "lockstep.mode=free",
+        "lockstep.real_time_factor=5.0",
+        "plant_model=standin",  # a pacing test needs a plant faster than the pace
     )
     assert rc == 0, output
     assert s["exit_status"] == "completed"
@@ -123,7 +128,17 @@ def test_free_running_mode_is_paced(tmp_path: Path, ros_domain: int) -> None:
 
 def _start(out: Path, domain: int, duration: str = "duration_s=600") -> subprocess.Popen[str]:
     cmd = sil_command(
-        "run", str(DEMO), "--out", str(out), "--domain-id", str(domain), "--quiet", "--set", duration
+        "run",
+        str(DEMO),
+        "--out",
+        str(out),
+        "--domain-id",
+        str(domain),
+        "--quiet",
+        "--set",
+        duration,
+        "--set",
+        "plant_model=standin",  # shutdown semantics, not physics: start stepping at once
     )
     return subprocess.Popen(
         cmd,
@@ -141,7 +156,7 @@ def _wait_stepping(out: Path, timeout: float = 60.0) -> None:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if log.exists() and "graph ready" in log.read_text():
-            time.sleep(1.0)
+            time.sleep(2.0)
             return
         time.sleep(0.1)
     raise AssertionError("graph never became ready")

@@ -46,8 +46,12 @@ def _no_leftover_processes() -> Iterator[None]:
     while _STARTED:
         p = _STARTED.pop()
         if p.poll() is None:
-            p.kill()
-            p.wait()
+            p.terminate()  # a clean exit tells the other participants it left
+            try:
+                p.wait(10)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
 
 
 def _launch(node: str, files: dict[str, Path], domain: int) -> subprocess.Popen[str]:

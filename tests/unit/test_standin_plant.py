@@ -12,7 +12,7 @@ OFF = ActuatorInput(np.zeros(3), np.zeros(4))
 
 
 def plant(**initial):
-    scn = load_scenario(ROOT / "scenarios" / "maneuver_10deg.yaml")
+    scn = load_scenario(ROOT / "scenarios" / "maneuver_10deg.yaml", ["plant_model=standin"])
     params = dict(scn.plant_params)
     return make_plant("standin", params, scn.data["orbit"], scn.data["initial"] | initial), params
 

@@ -11,7 +11,7 @@ from tests.conftest import ROOT
 
 @pytest.fixture
 def stepper() -> Stepper:
-    scn = load_scenario(ROOT / "scenarios" / "maneuver_10deg.yaml")
+    scn = load_scenario(ROOT / "scenarios" / "maneuver_10deg.yaml", ["plant_model=standin"])
     plant = make_plant("standin", scn.plant_params, scn.data["orbit"], scn.data["initial"])
     return Stepper(plant, 0.1, 1.0)
 

@@ -15,3 +15,7 @@ bool executed
 
 # ACS mode after this acknowledgement (AcsStatus.MODE_*).
 uint8 mode
+
+# Index of the last control step the ACS had processed when it handled this (-1: none yet).
+# With the command's receipt this lets a replay re-inject ground commands at the same point.
+int64 received_after_step

@@ -1,0 +1,205 @@
+"""Open-loop replay of the flight software on a recorded bag (`sil replay BAG --acs`).
+
+The recorded sensor messages are regrouped into control steps by the recorded /sensors/sync
+barriers, ground commands are re-injected after the step the ACS had processed when it received
+them (ModeAck.received_after_step), and a fresh `FlightSoftware`, built from the parameters stored
+in the bag (optionally changed with `--set acs.key=value`), runs every step. Its commands, status
+and estimates are compared with the recorded ones: the same code gives identical output; changed
+code or parameters give a report of where (first step, field) and by how much (max |difference|).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from acs_node.flight_software import ControlOutput, FlightSoftware
+from acs_node.inputs import StepAssembler, mode_request
+from membrane_sil import params as P
+from membrane_sil.bag import custom_data, read_messages
+from membrane_sil.scenario import ScenarioError, merge_checked, parse_set
+from membrane_sil.topics import SENSOR_TOPICS
+
+COMPARED = {
+    "/acs/actuator_cmd": ("mtq_dipole", "loop_currents", "mode"),
+    "/acs/status": (
+        "mode",
+        "mode_changes",
+        "pointing_error_estimated_deg",
+        "target_spin_axis_eci",
+        "saturation_time_s",
+        "fdir_events",
+    ),
+    "/acs/attitude_estimate": ("orientation", "angular_velocity", "valid"),
+}
+
+
+def _flat(value: Any) -> list[float]:
+    if hasattr(value, "w"):
+        return [value.x, value.y, value.z, value.w]
+    if hasattr(value, "x"):
+        return [value.x, value.y, value.z]
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [float(v) for v in value]
+    return [float(value)]
+
+
+def _outputs_as_messages(out: ControlOutput) -> dict[str, dict[str, list[float]]]:
+    q = out.attitude_eci
+    return {
+        "/acs/actuator_cmd": {
+            "mtq_dipole": _flat(out.mtq_dipole),
+            "loop_currents": _flat(out.loop_currents),
+            "mode": [float(out.mode)],
+        },
+        "/acs/status": {
+            "mode": [float(out.mode)],
+            "mode_changes": [float(out.mode_changes)],
+            "pointing_error_estimated_deg": [float(out.pointing_error_deg)],
+            "target_spin_axis_eci": _flat(out.target_spin_axis_eci),
+            "saturation_time_s": [float(out.saturation_time_s)],
+            "fdir_events": [float(out.fdir_events)],
+        },
+        "/acs/attitude_estimate": {
+            "orientation": [float(v) for v in q],
+            "angular_velocity": _flat(out.rate_body),
+            "valid": [float(out.estimator_valid)],
+        },
+    }
+
+
+@dataclass
+class FieldDiff:
+    topic: str
+    field: str
+    first_step: int
+    max_abs: float
+    steps_differing: int
+
+
+@dataclass
+class ReplayReport:
+    steps: int
+    identical: bool
+    differences: list[FieldDiff] = field(default_factory=list)
+    missing_steps: list[int] = field(default_factory=list)
+
+    def text(self) -> str:
+        if self.identical:
+            return f"open-loop ACS replay: {self.steps} steps, outputs identical to the recording"
+        lines = [f"open-loop ACS replay: {self.steps} steps, outputs DIFFER from the recording"]
+        if self.missing_steps:
+            lines.append(f"  steps with no recorded output: {self.missing_steps[:10]}")
+        lines.append(f"  {'topic':<24} {'field':<30} {'first step':>10} {'steps':>7} {'max |diff|':>12}")
+        for d in self.differences:
+            lines.append(
+                f"  {d.topic:<24} {d.field:<30} {d.first_step:>10} {d.steps_differing:>7} {d.max_abs:>12.4g}"
+            )
+        return "\n".join(lines)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "steps": self.steps,
+            "identical": self.identical,
+            "missing_steps": self.missing_steps,
+            "differences": [d.__dict__ for d in self.differences],
+        }
+
+
+def recorded_acs_params(bag: str | Path, sets: list[str] | tuple[str, ...] = ()) -> dict[str, Any]:
+    data = custom_data(bag)
+    if "membrane_sil.params.acs_node" not in data:
+        raise ValueError(f"{bag}: no ACS parameters in the bag metadata (not a membrane_sil run bag?)")
+    params = (P.parse_yaml(data["membrane_sil.params.acs_node"]) or {})["acs_node"]["ros__parameters"]
+    for assignment in sets:
+        key, value = parse_set(assignment)
+        if not key.startswith("acs."):
+            raise ScenarioError(f"--set {key}: only acs.* keys can change in an ACS replay")
+        override: dict[str, Any] = {}
+        d = override
+        parts = key.split(".")[1:]
+        for p in parts[:-1]:
+            d = d.setdefault(p, {})
+        d[parts[-1]] = value
+        params = merge_checked(params, override, "acs")
+    return params
+
+
+def replay_acs(bag: str | Path, sets: list[str] | tuple[str, ...] = ()) -> ReplayReport:
+    params = recorded_acs_params(bag, sets)
+    fs = FlightSoftware(params, float(params["period_s"]))
+    steps = StepAssembler(SENSOR_TOPICS)
+    syncs: list[Any] = []
+    recorded: dict[str, dict[int, Any]] = defaultdict(dict)
+    commands: dict[int, Any] = {}
+    received_after: dict[int, int] = {}
+    estimate_index = 0
+    topics = [*SENSOR_TOPICS, "/sensors/sync", "/ground/mode_cmd", "/acs/mode_ack", *COMPARED]
+    for topic, _, m in read_messages(bag, topics):
+        if topic in SENSOR_TOPICS:
+            steps.add_sensor(topic, m)
+        elif topic == "/sensors/sync":
+            syncs.append(m)
+        elif topic == "/ground/mode_cmd":
+            commands[int(m.command_id)] = m
+        elif topic == "/acs/mode_ack":
+            received_after.setdefault(int(m.command_id), int(m.received_after_step))
+        elif topic == "/acs/attitude_estimate":
+            recorded[topic][estimate_index] = m  # one per step, in step order
+            estimate_index += 1
+        else:
+            recorded[topic][int(m.step)] = m
+    if not syncs:
+        raise ValueError(f"{bag}: no /sensors/sync messages: cannot rebuild the control steps")
+    injections: dict[int, list[Any]] = defaultdict(list)
+    for cid, msg in sorted(commands.items()):
+        injections[received_after.get(cid, -1)].append(msg)
+    outputs: dict[int, dict[str, dict[str, list[float]]]] = {}
+    last_step, last_ns = -1, 0
+    for cmd in injections.get(-1, []):
+        fs.command(mode_request(cmd), last_ns)
+    for sync in sorted(syncs, key=lambda s: int(s.step)):
+        steps.add_sync(sync)
+        for frame in steps.frames():
+            out = fs.step(frame)
+            outputs[out.step] = _outputs_as_messages(out)
+            last_step, last_ns = out.step, out.time_ns
+            for cmd in injections.get(last_step, []):
+                fs.command(mode_request(cmd), last_ns)
+    return compare(outputs, recorded)
+
+
+def compare(
+    outputs: dict[int, dict[str, dict[str, list[float]]]], recorded: dict[str, dict[int, Any]]
+) -> ReplayReport:
+    report = ReplayReport(steps=len(outputs), identical=True)
+    for topic, fields in COMPARED.items():
+        for name in fields:
+            first, worst, count = -1, 0.0, 0
+            for step, out in sorted(outputs.items()):
+                rec = recorded.get(topic, {}).get(step)
+                if rec is None:
+                    if step not in report.missing_steps:
+                        report.missing_steps.append(step)
+                    continue
+                a = np.asarray(out[topic][name], dtype=float)
+                b = np.asarray(_flat(getattr(rec, name)), dtype=float)
+                if a.shape != b.shape:
+                    diff = math.inf
+                else:
+                    diff = float(np.max(np.abs(a - b))) if a.size else 0.0
+                    if np.isnan(diff):
+                        diff = 0.0 if np.array_equal(np.isnan(a), np.isnan(b)) else math.inf
+                if diff != 0.0:
+                    count += 1
+                    worst = max(worst, diff)
+                    first = step if first < 0 else first
+            if count:
+                report.differences.append(FieldDiff(topic, name, first, worst, count))
+    report.identical = not report.differences and not report.missing_steps
+    return report

@@ -1,0 +1,479 @@
+"""Compiled (numba) force kernels of the nonlinear plant (thesis §3.2-§3.3, notes §5).
+
+State vector layout (`y`, float64, length 6 n_f + 13), all in eci axes unless noted, positions
+and velocities RELATIVE TO THE ANALYTIC REFERENCE ORBIT POINT r_ref(t) (a freely falling,
+non-rotating frame; differential gravity keeps the inertial physics of (3-3), (3-35), (3-36)):
+
+    y[0        : 3 n_f]   free particle positions x_i           (m)
+    y[3 n_f    : 6 n_f]   free particle velocities v_i          (m/s)
+    y[6 n_f    : +3]      hub CM position x_b                   (m)
+    y[6 n_f+3  : +3]      hub CM velocity v_b                   (m/s)
+    y[6 n_f+6  : +4]      hub_attitude_eci q (x, y, z, w)       body -> eci
+    y[6 n_f+10 : +3]      hub angular velocity, body axes       (rad/s)
+
+Particles rigidly on the hub are not states: r = x_b + R rho, v = v_b + R (omega x rho).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+FIELD_OFF = 0
+FIELD_DIPOLE = 1
+FIELD_UNIFORM = 2
+
+
+class KernelModel(NamedTuple):
+    """Flat, numba-friendly copy of the geometry and environment (see membrane_plant.py)."""
+
+    n_particles: int
+    element_nodes: IntArray
+    element_stiffness: FloatArray
+    element_damping: FloatArray
+    element_rest_length: FloatArray
+    element_buckling_length: FloatArray
+    wire_nodes: IntArray
+    wire_loop: IntArray
+    wire_stiffness: FloatArray
+    wire_rest_length: FloatArray
+    joint_nodes: IntArray
+    joint_stiffness: FloatArray
+    joint_rest_angle: FloatArray
+    free: IntArray
+    attached: IntArray
+    free_mass: FloatArray
+    attached_offset: FloatArray  # (n_a, 3) body axes, from the hub CM
+    hub_mass: float
+    hub_inertia: FloatArray  # (3, 3)
+    hub_inertia_inv: FloatArray  # (3, 3)
+    mu: float
+    orbit_radius: float
+    mean_motion: float
+    orbit_phase: float
+    orbit_p: FloatArray  # (3,) eci unit vector of x_o (ascending node)
+    orbit_q: FloatArray  # (3,) eci unit vector of y_o
+    field_model: int
+    field_dipole_z: float  # mu0 / (4 pi) * m_E,z  (signed by dipole_sign)
+    uniform_field: FloatArray  # (3,) T, eci
+    gravity_on: bool
+    damping_on: bool
+    bending_on: bool
+
+
+def state_size(n_free: int) -> int:
+    return 6 * n_free + 13
+
+
+@njit(cache=True)
+def reference_orbit(t: float, model: KernelModel) -> tuple[FloatArray, FloatArray]:
+    """Analytic circular reference orbit point and velocity, eci (3-1)-(3-2): u = n t + phi_o."""
+    u = model.mean_motion * t + model.orbit_phase
+    cu, su = math.cos(u), math.sin(u)
+    r = np.empty(3)
+    v = np.empty(3)
+    rv = model.orbit_radius * model.mean_motion
+    for c in range(3):
+        r[c] = model.orbit_radius * (cu * model.orbit_p[c] + su * model.orbit_q[c])
+        v[c] = rv * (-su * model.orbit_p[c] + cu * model.orbit_q[c])
+    return r, v
+
+
+@njit(cache=True)
+def differential_gravity(
+    x0: float, x1: float, x2: float, p0: float, p1: float, p2: float, r0: float, mu: float
+) -> tuple[float, float, float]:
+    """g(r_ref + x) - g(r_ref) for point-mass gravity (3-35), without cancellation.
+
+    r_ref = (p0, p1, p2) with |r_ref| = r0. Uses 1/|r|^3 - 1/r0^3 = (r0^3 - |r|^3) / (|r|^3 r0^3)
+    and r0 - |r| = -(2 r_ref.x + |x|^2) / (r0 + |r|). Scalars only (no struct copies per call).
+    """
+    rx, ry, rz = p0 + x0, p1 + x1, p2 + x2
+    rn = math.sqrt(rx * rx + ry * ry + rz * rz)
+    dot2 = 2.0 * (p0 * x0 + p1 * x1 + p2 * x2) + x0 * x0 + x1 * x1 + x2 * x2
+    r0_minus_r = -dot2 / (r0 + rn)
+    rn3 = rn * rn * rn
+    inv_diff = r0_minus_r * (r0 * r0 + r0 * rn + rn * rn) / (rn3 * r0 * r0 * r0)
+    return (
+        -mu * (x0 / rn3 + p0 * inv_diff),
+        -mu * (x1 / rn3 + p1 * inv_diff),
+        -mu * (x2 / rn3 + p2 * inv_diff),
+    )
+
+
+@njit(cache=True)
+def geomagnetic_field(r_cm: FloatArray, model: KernelModel) -> FloatArray:
+    """Centred dipole (3-28) at the CM: B = -mu0/(4 pi r^5) {r^2 m_E - 3 (m_E . r) r}, eci."""
+    b = np.zeros(3)
+    if model.field_model == FIELD_DIPOLE:
+        r2 = r_cm[0] * r_cm[0] + r_cm[1] * r_cm[1] + r_cm[2] * r_cm[2]
+        rn = math.sqrt(r2)
+        k = -1.0 / (r2 * r2 * rn)
+        mz = model.field_dipole_z
+        mdotr = mz * r_cm[2]
+        b[0] = k * (-3.0 * mdotr * r_cm[0])
+        b[1] = k * (-3.0 * mdotr * r_cm[1])
+        b[2] = k * (r2 * mz - 3.0 * mdotr * r_cm[2])
+    elif model.field_model == FIELD_UNIFORM:
+        b[0] = model.uniform_field[0]
+        b[1] = model.uniform_field[1]
+        b[2] = model.uniform_field[2]
+    return b
+
+
+@njit(cache=True)
+def attitude_matrix(q0: float, q1: float, q2: float, q3: float) -> FloatArray:
+    """R (body -> eci) of the normalised (x, y, z, w) quaternion."""
+    n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    x, y, z, w = q0 / n, q1 / n, q2 / n, q3 / n
+    r = np.empty((3, 3))
+    r[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    r[0, 1] = 2.0 * (x * y - z * w)
+    r[0, 2] = 2.0 * (x * z + y * w)
+    r[1, 0] = 2.0 * (x * y + z * w)
+    r[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    r[1, 2] = 2.0 * (y * z - x * w)
+    r[2, 0] = 2.0 * (x * z - y * w)
+    r[2, 1] = 2.0 * (y * z + x * w)
+    r[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return r
+
+
+@njit(cache=True)
+def fill_particles(y: FloatArray, model: KernelModel, pos: FloatArray, vel: FloatArray) -> FloatArray:
+    """Positions / velocities of all particles (relative to r_ref, eci); returns R (body -> eci)."""
+    nf = model.free.size
+    ob = 6 * nf
+    for k in range(nf):
+        p = model.free[k]
+        for c in range(3):
+            pos[p, c] = y[3 * k + c]
+            vel[p, c] = y[3 * nf + 3 * k + c]
+    rot = attitude_matrix(y[ob + 6], y[ob + 7], y[ob + 8], y[ob + 9])
+    wb0, wb1, wb2 = y[ob + 10], y[ob + 11], y[ob + 12]
+    w0 = rot[0, 0] * wb0 + rot[0, 1] * wb1 + rot[0, 2] * wb2
+    w1 = rot[1, 0] * wb0 + rot[1, 1] * wb1 + rot[1, 2] * wb2
+    w2 = rot[2, 0] * wb0 + rot[2, 1] * wb1 + rot[2, 2] * wb2
+    for k in range(model.attached.size):
+        p = model.attached[k]
+        a0, a1, a2 = model.attached_offset[k, 0], model.attached_offset[k, 1], model.attached_offset[k, 2]
+        r0 = rot[0, 0] * a0 + rot[0, 1] * a1 + rot[0, 2] * a2
+        r1 = rot[1, 0] * a0 + rot[1, 1] * a1 + rot[1, 2] * a2
+        r2 = rot[2, 0] * a0 + rot[2, 1] * a1 + rot[2, 2] * a2
+        pos[p, 0] = y[ob] + r0
+        pos[p, 1] = y[ob + 1] + r1
+        pos[p, 2] = y[ob + 2] + r2
+        vel[p, 0] = y[ob + 3] + w1 * r2 - w2 * r1
+        vel[p, 1] = y[ob + 4] + w2 * r0 - w0 * r2
+        vel[p, 2] = y[ob + 5] + w0 * r1 - w1 * r0
+    return rot
+
+
+@njit(cache=True)
+def structural_forces(
+    pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
+) -> None:
+    """Add membrane (3-5)-(3-9), wire tension (3-16)-(3-17) and wire bending (3-18)-(3-24) forces."""
+    # membrane line elements: tension-only spring with buckling plateau (3-8) + damper (3-9)
+    for e in range(model.element_nodes.shape[0]):
+        i, j = model.element_nodes[e, 0], model.element_nodes[e, 1]
+        dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
+        length = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
+        inv = 1.0 / length
+        d0, d1, d2 = dx0 * inv, dx1 * inv, dx2 * inv
+        stretch = length - model.element_rest_length[e]
+        k = model.element_stiffness[e]
+        if stretch > -model.element_buckling_length[e]:
+            f = k * stretch
+        else:
+            f = -k * model.element_buckling_length[e]
+        if damping:
+            ldot = d0 * (vel[j, 0] - vel[i, 0]) + d1 * (vel[j, 1] - vel[i, 1]) + d2 * (vel[j, 2] - vel[i, 2])
+            f += model.element_damping[e] * ldot
+        frc[i, 0] += f * d0
+        frc[i, 1] += f * d1
+        frc[i, 2] += f * d2
+        frc[j, 0] -= f * d0
+        frc[j, 1] -= f * d1
+        frc[j, 2] -= f * d2
+    # wire axial springs E_w A_w (l - l0) / l0, no cut-off (3-17)
+    for e in range(model.wire_nodes.shape[0]):
+        i, j = model.wire_nodes[e, 0], model.wire_nodes[e, 1]
+        dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
+        length = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
+        f = model.wire_stiffness[e] * (length - model.wire_rest_length[e]) / length
+        frc[i, 0] += f * dx0
+        frc[i, 1] += f * dx1
+        frc[i, 2] += f * dx2
+        frc[j, 0] -= f * dx0
+        frc[j, 1] -= f * dx1
+        frc[j, 2] -= f * dx2
+    if not model.bending_on:
+        return
+    # wire bending: rotational spring E_w J_w / l0 at each joint, restoring sign (gradient of
+    # E = k (phi - phi_0)^2 / 2; see docs/plant.md, bending-sign erratum), phi / sin(phi) guard
+    for e in range(model.joint_nodes.shape[0]):
+        a, b, c = model.joint_nodes[e, 0], model.joint_nodes[e, 1], model.joint_nodes[e, 2]
+        e10, e11, e12 = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
+        e20, e21, e22 = pos[c, 0] - pos[b, 0], pos[c, 1] - pos[b, 1], pos[c, 2] - pos[b, 2]
+        l1 = math.sqrt(e10 * e10 + e11 * e11 + e12 * e12)
+        l2 = math.sqrt(e20 * e20 + e21 * e21 + e22 * e22)
+        d10, d11, d12 = e10 / l1, e11 / l1, e12 / l1
+        d20, d21, d22 = e20 / l2, e21 / l2, e22 / l2
+        cs = d10 * d20 + d11 * d21 + d12 * d22
+        x0 = d11 * d22 - d12 * d21
+        x1 = d12 * d20 - d10 * d22
+        x2 = d10 * d21 - d11 * d20
+        sn = math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+        phi = math.atan2(sn, cs)
+        dphi = phi - model.joint_rest_angle[e]
+        if sn > 1e-9:
+            ratio = dphi / sn
+        elif cs > 0.0 and model.joint_rest_angle[e] == 0.0:
+            ratio = 1.0 + phi * phi / 6.0  # phi / sin(phi) near 0
+        else:
+            ratio = 0.0  # bending direction undefined (folded back or straight with phi_0 != 0)
+        g = model.joint_stiffness[e] * ratio
+        fc0 = g * (d10 - cs * d20) / l2
+        fc1 = g * (d11 - cs * d21) / l2
+        fc2 = g * (d12 - cs * d22) / l2
+        fa0 = -g * (d20 - cs * d10) / l1
+        fa1 = -g * (d21 - cs * d11) / l1
+        fa2 = -g * (d22 - cs * d12) / l1
+        frc[a, 0] += fa0
+        frc[a, 1] += fa1
+        frc[a, 2] += fa2
+        frc[c, 0] += fc0
+        frc[c, 1] += fc1
+        frc[c, 2] += fc2
+        frc[b, 0] -= fa0 + fc0
+        frc[b, 1] -= fa1 + fc1
+        frc[b, 2] -= fa2 + fc2
+
+
+@njit(cache=True)
+def centre_of_mass_offset(y: FloatArray, model: KernelModel) -> FloatArray:
+    """System CM relative to r_ref (eci): free particles + hub (attached masses lumped)."""
+    nf = model.free.size
+    ob = 6 * nf
+    acc = np.zeros(3)
+    total = model.hub_mass
+    for c in range(3):
+        acc[c] = model.hub_mass * y[ob + c]
+    for k in range(nf):
+        mk = model.free_mass[k]
+        total += mk
+        for c in range(3):
+            acc[c] += mk * y[3 * k + c]
+    for c in range(3):
+        acc[c] /= total
+    return acc
+
+
+@njit(cache=True)
+def rhs(
+    t: float,
+    y: FloatArray,
+    dy: FloatArray,
+    model: KernelModel,
+    mtq_dipole_body: FloatArray,
+    loop_currents: FloatArray,
+    pos: FloatArray,
+    vel: FloatArray,
+    frc: FloatArray,
+) -> None:
+    """dy/dt of the whole plant (3-3), (3-36)-(3-40), (3-43); pos/vel/frc are work buffers (n_p, 3)."""
+    nf = model.free.size
+    ob = 6 * nf
+    rot = fill_particles(y, model, pos, vel)
+    frc[:, :] = 0.0
+    structural_forces(pos, vel, model, frc, model.damping_on)
+
+    r_ref, _v_ref = reference_orbit(t, model)
+    x_cm = centre_of_mass_offset(y, model)
+    r_cm = np.empty(3)
+    for c in range(3):
+        r_cm[c] = r_ref[c] + x_cm[c]
+    b_eci = geomagnetic_field(r_cm, model)  # uniform over the craft (§4.5.1)
+
+    # Lorentz force (I/2) l d_I x B to each end node of every wire element (3-26)-(3-27)
+    if model.field_model != FIELD_OFF:
+        for e in range(model.wire_nodes.shape[0]):
+            cur = loop_currents[model.wire_loop[e]]
+            if cur == 0.0:
+                continue
+            i, j = model.wire_nodes[e, 0], model.wire_nodes[e, 1]
+            dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
+            h = 0.5 * cur
+            f0 = h * (dx1 * b_eci[2] - dx2 * b_eci[1])
+            f1 = h * (dx2 * b_eci[0] - dx0 * b_eci[2])
+            f2 = h * (dx0 * b_eci[1] - dx1 * b_eci[0])
+            frc[i, 0] += f0
+            frc[i, 1] += f1
+            frc[i, 2] += f2
+            frc[j, 0] += f0
+            frc[j, 1] += f1
+            frc[j, 2] += f2
+
+    # free particles (3-3) with differential point-mass gravity (3-35)
+    p0, p1, p2, r0, mu = r_ref[0], r_ref[1], r_ref[2], model.orbit_radius, model.mu
+    gravity_on = model.gravity_on
+    free, free_mass = model.free, model.free_mass
+    g0, g1, g2 = 0.0, 0.0, 0.0
+    for k in range(nf):
+        p = free[k]
+        inv_m = 1.0 / free_mass[k]
+        if gravity_on:
+            g0, g1, g2 = differential_gravity(y[3 * k], y[3 * k + 1], y[3 * k + 2], p0, p1, p2, r0, mu)
+        for c in range(3):
+            dy[3 * k + c] = y[3 * nf + 3 * k + c]
+        dy[3 * nf + 3 * k] = frc[p, 0] * inv_m + g0
+        dy[3 * nf + 3 * k + 1] = frc[p, 1] * inv_m + g1
+        dy[3 * nf + 3 * k + 2] = frc[p, 2] * inv_m + g2
+
+    # hub: forces on the attached particles are transmitted as force and moment (3-36), (3-40)
+    fh0 = 0.0
+    fh1 = 0.0
+    fh2 = 0.0
+    tq = np.zeros(3)  # body axes
+    for k in range(model.attached.size):
+        p = model.attached[k]
+        f0, f1, f2 = frc[p, 0], frc[p, 1], frc[p, 2]
+        fh0 += f0
+        fh1 += f1
+        fh2 += f2
+        fb0 = rot[0, 0] * f0 + rot[1, 0] * f1 + rot[2, 0] * f2
+        fb1 = rot[0, 1] * f0 + rot[1, 1] * f1 + rot[2, 1] * f2
+        fb2 = rot[0, 2] * f0 + rot[1, 2] * f1 + rot[2, 2] * f2
+        a0, a1, a2 = model.attached_offset[k, 0], model.attached_offset[k, 1], model.attached_offset[k, 2]
+        tq[0] += a1 * fb2 - a2 * fb1
+        tq[1] += a2 * fb0 - a0 * fb2
+        tq[2] += a0 * fb1 - a1 * fb0
+    # MTQ torque m_b x B_b (3-38)
+    bb0 = rot[0, 0] * b_eci[0] + rot[1, 0] * b_eci[1] + rot[2, 0] * b_eci[2]
+    bb1 = rot[0, 1] * b_eci[0] + rot[1, 1] * b_eci[1] + rot[2, 1] * b_eci[2]
+    bb2 = rot[0, 2] * b_eci[0] + rot[1, 2] * b_eci[1] + rot[2, 2] * b_eci[2]
+    mb0, mb1, mb2 = mtq_dipole_body[0], mtq_dipole_body[1], mtq_dipole_body[2]
+    tq[0] += mb1 * bb2 - mb2 * bb1
+    tq[1] += mb2 * bb0 - mb0 * bb2
+    tq[2] += mb0 * bb1 - mb1 * bb0
+    # gravity-gradient torque on the hub, standard (restoring) sign: +3 mu / r^5 r x I r (3-39 erratum)
+    if model.gravity_on:
+        re0, re1, re2 = r_ref[0] + y[ob], r_ref[1] + y[ob + 1], r_ref[2] + y[ob + 2]
+        rb0 = rot[0, 0] * re0 + rot[1, 0] * re1 + rot[2, 0] * re2
+        rb1 = rot[0, 1] * re0 + rot[1, 1] * re1 + rot[2, 1] * re2
+        rb2 = rot[0, 2] * re0 + rot[1, 2] * re1 + rot[2, 2] * re2
+        r2 = rb0 * rb0 + rb1 * rb1 + rb2 * rb2
+        kgg = 3.0 * model.mu / (r2 * r2 * math.sqrt(r2))
+        ir0 = model.hub_inertia[0, 0] * rb0 + model.hub_inertia[0, 1] * rb1 + model.hub_inertia[0, 2] * rb2
+        ir1 = model.hub_inertia[1, 0] * rb0 + model.hub_inertia[1, 1] * rb1 + model.hub_inertia[1, 2] * rb2
+        ir2 = model.hub_inertia[2, 0] * rb0 + model.hub_inertia[2, 1] * rb1 + model.hub_inertia[2, 2] * rb2
+        tq[0] += kgg * (rb1 * ir2 - rb2 * ir1)
+        tq[1] += kgg * (rb2 * ir0 - rb0 * ir2)
+        tq[2] += kgg * (rb0 * ir1 - rb1 * ir0)
+
+    # hub translation (3-36)
+    if gravity_on:
+        g0, g1, g2 = differential_gravity(y[ob], y[ob + 1], y[ob + 2], p0, p1, p2, r0, mu)
+    inv_mh = 1.0 / model.hub_mass
+    dy[ob] = y[ob + 3]
+    dy[ob + 1] = y[ob + 4]
+    dy[ob + 2] = y[ob + 5]
+    dy[ob + 3] = fh0 * inv_mh + g0
+    dy[ob + 4] = fh1 * inv_mh + g1
+    dy[ob + 5] = fh2 * inv_mh + g2
+    # hub attitude: q_dot = q (x) [omega, 0] / 2 (Hamilton, body rates) (3-43)
+    qx, qy, qz, qw = y[ob + 6], y[ob + 7], y[ob + 8], y[ob + 9]
+    w0, w1, w2 = y[ob + 10], y[ob + 11], y[ob + 12]
+    dy[ob + 6] = 0.5 * (qw * w0 + qy * w2 - qz * w1)
+    dy[ob + 7] = 0.5 * (qw * w1 - qx * w2 + qz * w0)
+    dy[ob + 8] = 0.5 * (qw * w2 + qx * w1 - qy * w0)
+    dy[ob + 9] = -0.5 * (qx * w0 + qy * w1 + qz * w2)
+    # Euler's equation I w_dot + w x I w = T (3-37)
+    iw0 = model.hub_inertia[0, 0] * w0 + model.hub_inertia[0, 1] * w1 + model.hub_inertia[0, 2] * w2
+    iw1 = model.hub_inertia[1, 0] * w0 + model.hub_inertia[1, 1] * w1 + model.hub_inertia[1, 2] * w2
+    iw2 = model.hub_inertia[2, 0] * w0 + model.hub_inertia[2, 1] * w1 + model.hub_inertia[2, 2] * w2
+    n0 = tq[0] - (w1 * iw2 - w2 * iw1)
+    n1 = tq[1] - (w2 * iw0 - w0 * iw2)
+    n2 = tq[2] - (w0 * iw1 - w1 * iw0)
+    for c in range(3):
+        dy[ob + 10 + c] = (
+            model.hub_inertia_inv[c, 0] * n0
+            + model.hub_inertia_inv[c, 1] * n1
+            + model.hub_inertia_inv[c, 2] * n2
+        )
+
+
+@njit(cache=True)
+def elastic_energy(pos: FloatArray, model: KernelModel) -> float:
+    """Strain energy of membrane springs (incl. the buckling plateau), wire springs and joints."""
+    energy = 0.0
+    for e in range(model.element_nodes.shape[0]):
+        i, j = model.element_nodes[e, 0], model.element_nodes[e, 1]
+        dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
+        stretch = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2) - model.element_rest_length[e]
+        k, lcr = model.element_stiffness[e], model.element_buckling_length[e]
+        if stretch > -lcr:
+            energy += 0.5 * k * stretch * stretch
+        else:
+            energy += 0.5 * k * lcr * lcr + k * lcr * (-lcr - stretch)
+    for e in range(model.wire_nodes.shape[0]):
+        i, j = model.wire_nodes[e, 0], model.wire_nodes[e, 1]
+        dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
+        stretch = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2) - model.wire_rest_length[e]
+        energy += 0.5 * model.wire_stiffness[e] * stretch * stretch
+    if model.bending_on:
+        for e in range(model.joint_nodes.shape[0]):
+            a, b, c = model.joint_nodes[e, 0], model.joint_nodes[e, 1], model.joint_nodes[e, 2]
+            e1 = pos[b] - pos[a]
+            e2 = pos[c] - pos[b]
+            cr = np.cross(e1, e2)
+            phi = math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2), np.dot(e1, e2))
+            energy += 0.5 * model.joint_stiffness[e] * (phi - model.joint_rest_angle[e]) ** 2
+    return energy
+
+
+@njit(cache=True)
+def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float, FloatArray]:
+    """(kinetic energy in the CM frame, elastic energy, angular momentum about the CM in eci)."""
+    n_p = model.n_particles
+    pos = np.zeros((n_p, 3))
+    vel = np.zeros((n_p, 3))
+    rot = fill_particles(y, model, pos, vel)
+    nf = model.free.size
+    ob = 6 * nf
+    x_cm = centre_of_mass_offset(y, model)
+    v_cm = np.zeros(3)
+    total = model.hub_mass
+    for c in range(3):
+        v_cm[c] = model.hub_mass * y[ob + 3 + c]
+    for k in range(nf):
+        total += model.free_mass[k]
+        for c in range(3):
+            v_cm[c] += model.free_mass[k] * y[3 * nf + 3 * k + c]
+    v_cm /= total
+    kinetic = 0.0
+    h = np.zeros(3)
+    for k in range(nf + 1):
+        if k < nf:
+            mk = model.free_mass[k]
+            r = y[3 * k : 3 * k + 3] - x_cm
+            v = y[3 * nf + 3 * k : 3 * nf + 3 * k + 3] - v_cm
+        else:
+            mk = model.hub_mass
+            r = y[ob : ob + 3] - x_cm
+            v = y[ob + 3 : ob + 6] - v_cm
+        kinetic += 0.5 * mk * np.dot(v, v)
+        h += mk * np.cross(r, v)
+    w = y[ob + 10 : ob + 13].copy()
+    iw = model.hub_inertia @ w
+    kinetic += 0.5 * np.dot(w, iw)
+    h += rot @ iw
+    return kinetic, elastic_energy(pos, model), h

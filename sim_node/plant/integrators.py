@@ -1,0 +1,126 @@
+"""Compiled fixed-step integrators. The reference is classical RK4 at 5e-4 s (thesis Table 4-1).
+
+A whole advance (one lockstep period, thousands of steps) runs inside one compiled call: crossing
+Python -> numba per force evaluation would cost ~12 us against ~13 us of physics.
+
+Caching: the kernels in forces.py use `cache=True`. The functions here deliberately do NOT: numba's
+on-disk cache is keyed on the defining file only, so a cached integrator would keep running the
+force code it was compiled against after forces.py changes (observed: a stale cache ran 5x slower
+old code). Compiling these three against the cached kernels costs ~2 s once per process.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+from sim_node.plant.forces import KernelModel, rhs
+
+FloatArray = NDArray[np.float64]
+
+STATUS_OK = 0
+STATUS_NON_FINITE = 1
+
+
+@njit(cache=False)  # see module docstring
+def _all_finite(y: FloatArray) -> bool:
+    for v in y:
+        if not math.isfinite(v):
+            return False
+    return True
+
+
+@njit(cache=False)  # see module docstring
+def _normalise_quaternion(y: FloatArray, offset: int) -> None:
+    n = math.sqrt(y[offset] ** 2 + y[offset + 1] ** 2 + y[offset + 2] ** 2 + y[offset + 3] ** 2)
+    if n > 0.0:
+        for c in range(4):
+            y[offset + c] /= n
+
+
+@njit(cache=False)  # see module docstring
+def rk4_step(
+    t: float,
+    h: float,
+    y: FloatArray,
+    model: KernelModel,
+    mtq: FloatArray,
+    currents: FloatArray,
+    k1: FloatArray,
+    k2: FloatArray,
+    k3: FloatArray,
+    k4: FloatArray,
+    ytmp: FloatArray,
+    pos: FloatArray,
+    vel: FloatArray,
+    frc: FloatArray,
+) -> None:
+    """One classical RK4 step of y in place (quaternion re-normalised afterwards)."""
+    n = y.size
+    rhs(t, y, k1, model, mtq, currents, pos, vel, frc)
+    for i in range(n):
+        ytmp[i] = y[i] + 0.5 * h * k1[i]
+    rhs(t + 0.5 * h, ytmp, k2, model, mtq, currents, pos, vel, frc)
+    for i in range(n):
+        ytmp[i] = y[i] + 0.5 * h * k2[i]
+    rhs(t + 0.5 * h, ytmp, k3, model, mtq, currents, pos, vel, frc)
+    for i in range(n):
+        ytmp[i] = y[i] + h * k3[i]
+    rhs(t + h, ytmp, k4, model, mtq, currents, pos, vel, frc)
+    sixth = h / 6.0
+    for i in range(n):
+        y[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+    _normalise_quaternion(y, 6 * model.free.size + 6)
+
+
+@njit(cache=False)  # see module docstring
+def rk4_advance(
+    y: FloatArray,
+    t0: float,
+    h: float,
+    n_steps: int,
+    h_last: float,
+    model: KernelModel,
+    mtq: FloatArray,
+    currents: FloatArray,
+    check_interval: int,
+) -> int:
+    """n_steps RK4 steps of size h from t0 (t_k = t0 + k h, no accumulation), then one of h_last > 0.
+
+    Returns STATUS_OK or STATUS_NON_FINITE (checked every `check_interval` steps and at the end).
+    """
+    n = y.size
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    ytmp = np.empty(n)
+    pos = np.zeros((model.n_particles, 3))
+    vel = np.zeros((model.n_particles, 3))
+    frc = np.zeros((model.n_particles, 3))
+    for s in range(n_steps):
+        rk4_step(t0 + s * h, h, y, model, mtq, currents, k1, k2, k3, k4, ytmp, pos, vel, frc)
+        if (s + 1) % check_interval == 0 and not _all_finite(y):
+            return STATUS_NON_FINITE
+    if h_last > 0.0:
+        rk4_step(t0 + n_steps * h, h_last, y, model, mtq, currents, k1, k2, k3, k4, ytmp, pos, vel, frc)
+    if not _all_finite(y):
+        return STATUS_NON_FINITE
+    return STATUS_OK
+
+
+@njit(cache=False)  # see module docstring
+def evaluate_rhs(
+    t: float, y: FloatArray, model: KernelModel, mtq: FloatArray, currents: FloatArray, n_repeat: int
+) -> FloatArray:
+    """dy/dt at (t, y), evaluated n_repeat times inside compiled code (for benchmarks and tests)."""
+    dy = np.empty(y.size)
+    pos = np.zeros((model.n_particles, 3))
+    vel = np.zeros((model.n_particles, 3))
+    frc = np.zeros((model.n_particles, 3))
+    for _ in range(n_repeat):
+        rhs(t, y, dy, model, mtq, currents, pos, vel, frc)
+    return dy
