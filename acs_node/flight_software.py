@@ -12,12 +12,14 @@ from numpy.typing import NDArray
 
 from acs_node import standin_control as C
 from acs_node.mode_manager import Ack, ModeManager
+from membrane_sil import astro
 from membrane_sil import quaternion as Q
 from membrane_sil.commands import (
     MANEUVER,
     NOMINAL,
     SAFE,
     TARGET_ECI,
+    TARGET_GROUND_POINT,
     TARGET_LVLH,
     TARGET_ORBIT,
     ModeRequest,
@@ -76,6 +78,8 @@ class FlightSoftware:
         self.orbit_v: FloatArray | None = None
         self.last_gyro_ns: int | None = None
         self.saturation_time_s = 0.0
+        self.epoch_jd = astro.parse_epoch(str(params.get("epoch_utc", "2026-03-20T12:00:00")))
+        self.now_s = 0.0
 
     def command(self, req: ModeRequest, now_ns: int) -> list[Ack]:
         """A ground command arrived at sim time `now_ns`; returns its acknowledgement(s)."""
@@ -103,10 +107,19 @@ class FlightSoftware:
             return np.column_stack([x, np.cross(normal, x), normal]) @ d
         if req.target_frame == TARGET_LVLH:  # thesis order: x orbit normal, z nadir, y = z x x
             return np.column_stack([normal, np.cross(nadir, normal), nadir]) @ d
+        if req.target_frame == TARGET_GROUND_POINT:  # membrane normal = Sun-target bisector
+            jd = self.epoch_jd + self.now_s / 86400.0
+            point = astro.ecef_to_eci(
+                astro.geodetic_to_ecef(
+                    req.target_latitude_deg, req.target_longitude_deg, req.target_altitude_m
+                ),
+                jd,
+            )
+            return astro.reflection_normal(astro.sun_direction_eci(jd), r, point)
         return None
 
     def step(self, frame: SensorFrame) -> ControlOutput:
-        now_s = frame.time_ns * 1e-9
+        now_s = self.now_s = frame.time_ns * 1e-9
         acks = self.modes.due(now_s)
         for t, rate in frame.gyro:
             self.estimator.gyro(t, rate)

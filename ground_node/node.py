@@ -10,8 +10,8 @@ from typing import Any
 
 from ground_node.timeline import parse_timeline
 from membrane_sil import rosnode
-from membrane_sil.commands import MODE_NAMES, ModeRequest
-from membrane_sil.topics import ACS, GRAPH_NODES, GROUND
+from membrane_sil.commands import MODE_NAMES, ModeRequest, validate
+from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, SEND_COMMAND_SERVICE
 
 
 def fill_command(msg: Any, req: ModeRequest) -> Any:
@@ -36,6 +36,10 @@ class GroundNode:
         self.acks: dict[int, list[Any]] = {}
         rosnode.subscribe(node, "/acs/mode_ack", self._on_ack)
         rosnode.subscribe(node, "/acs/status", self._on_status)
+        rosnode.subscribe(node, "/acs/actuator_cmd", self._on_actuator_cmd)
+        self.last_actuator_cmd: Any = None
+        self.telemetry_period_s = float(cfg.get("telemetry_period_s", 10.0))
+        self.next_telemetry_s = 0.0
         self.ready_pub = rosnode.ready_publisher(node)
         self.ready_nodes: set[str] = set()
         from membrane_sil_interfaces.msg import NodeReady
@@ -43,6 +47,10 @@ class GroundNode:
         node.create_subscription(
             NodeReady, rosnode.READY_TOPIC, lambda m: self.ready_nodes.add(m.node_name), rosnode.READY_QOS
         )
+        from membrane_sil_interfaces.srv import SendModeCommand
+
+        self.next_command_id = len(self.timeline) + 1
+        node.create_service(SendModeCommand, SEND_COMMAND_SERVICE, self._on_send_command)
         self.last_mode: int | None = None
         self.last_fdir = 0
         path = cfg.get("telemetry_log", "")
@@ -51,6 +59,35 @@ class GroundNode:
     def _event(self, **fields: Any) -> None:
         if self.telemetry:
             self.telemetry.write(json.dumps(fields) + "\n")
+
+    def _on_send_command(self, request: Any, response: Any) -> Any:
+        """`sil cmd`: validate, send, and return the id the ACS will acknowledge."""
+        from membrane_sil_interfaces.msg import ModeCommand
+
+        d = request.target_direction
+        req = ModeRequest(
+            command_id=self.next_command_id,
+            mode=int(request.mode),
+            target_frame=int(request.target_frame),
+            target_direction=(float(d.x), float(d.y), float(d.z)),
+            target_latitude_deg=float(request.target_latitude_deg),
+            target_longitude_deg=float(request.target_longitude_deg),
+            target_altitude_m=float(request.target_altitude_m),
+            execute_at_s=float(request.execute_at_s),
+        )
+        reason = validate(req)
+        response.command_id = req.command_id
+        if reason:
+            response.sent, response.reason = False, f"rejected by ground: {reason}"
+            self._event(event="rejected_by_ground", reason=reason)
+            return response
+        self.next_command_id += 1
+        msg = fill_command(ModeCommand(), req)
+        msg.header.stamp = self.node.get_clock().now().to_msg()
+        self.endpoints.pubs["/ground/mode_cmd"].publish(msg)
+        self.log.info(f"command {req.command_id} sent: {MODE_NAMES[req.mode]}")
+        response.sent, response.reason = True, "sent"
+        return response
 
     def _on_ack(self, msg: Any) -> None:
         self.acks.setdefault(int(msg.command_id), []).append(msg)
@@ -73,8 +110,28 @@ class GroundNode:
             )
             self.last_mode = msg.mode
         if msg.fdir_events != self.last_fdir:
+            self.log.warning(f"t={t:.1f} s: FDIR event {msg.fdir_events}: {msg.last_fdir_event}")
             self._event(t=t, event="fdir", count=msg.fdir_events, last=msg.last_fdir_event)
             self.last_fdir = msg.fdir_events
+        if t >= self.next_telemetry_s:
+            self.next_telemetry_s = t + self.telemetry_period_s
+            cmd = self.last_actuator_cmd
+            self._event(
+                t=t,
+                event="telemetry",
+                mode=MODE_NAMES.get(msg.mode, str(msg.mode)),
+                estimator_valid=bool(msg.estimator_valid),
+                pointing_error_estimated_deg=round(float(msg.pointing_error_estimated_deg), 6),
+                saturation_time_s=round(float(msg.saturation_time_s), 3),
+                mtq_dipole_am2=None
+                if cmd is None
+                else [round(c, 3) for c in (cmd.mtq_dipole.x, cmd.mtq_dipole.y, cmd.mtq_dipole.z)],
+                loop_currents_a=None if cmd is None else [round(float(c), 4) for c in cmd.loop_currents],
+                fdir_events=int(msg.fdir_events),
+            )
+
+    def _on_actuator_cmd(self, msg: Any) -> None:
+        self.last_actuator_cmd = msg
 
     def upload_timeline(self) -> bool:
         from membrane_sil_interfaces.msg import ModeCommand

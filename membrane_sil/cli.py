@@ -113,6 +113,46 @@ def _cmd_replay(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_cmd(args: argparse.Namespace) -> int:
+    from ground_node.timeline import TimelineError, request_from_entry
+
+    entry: dict[str, object] = {"t": args.at, "mode": args.mode}
+    if args.frame:
+        target: dict[str, object] = {"frame": args.frame}
+        if args.frame == "ground_point":
+            if args.lat is None or args.lon is None:
+                print("sil cmd: --frame ground_point needs --lat and --lon", file=sys.stderr)
+                return 2
+            target |= {"latitude_deg": args.lat, "longitude_deg": args.lon, "altitude_m": args.alt}
+        else:
+            if args.direction is None:
+                print(f"sil cmd: --frame {args.frame} needs --direction X Y Z", file=sys.stderr)
+                return 2
+            target["direction"] = list(args.direction)
+        entry["target"] = target
+    try:
+        req = request_from_entry(entry, 0, "command")  # same validation as the ground node's
+    except TimelineError as e:
+        print(f"sil cmd: not sent: {e}", file=sys.stderr)
+        return 2
+    from membrane_sil.command_client import CommandError, send_command
+    from membrane_sil.ros_env import ensure_localhost_discovery
+
+    ensure_localhost_discovery()
+    try:
+        result = send_command(req, args.domain_id, args.timeout)
+    except CommandError as e:
+        print(f"sil cmd: {e}", file=sys.stderr)
+        return 2
+    if not result.sent:
+        print(f"sil cmd: {result.reason}")
+        return 1
+    a = result.ack
+    verdict = "accepted" if a.accepted else "REJECTED"
+    print(f"sil cmd: command {result.command_id} {verdict} by the ACS: {a.reason}")
+    return 0 if a.accepted else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sil", description="membrane_sil software-in-the-loop runner")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -153,6 +193,19 @@ def build_parser() -> argparse.ArgumentParser:
     )
     rep.add_argument("--json", metavar="FILE", help="with --acs: write the comparison as JSON")
     rep.set_defaults(func=_cmd_replay)
+    cmd = sub.add_parser("cmd", help="send a mode command to a running graph (through ground_node)")
+    cmd.add_argument("mode", choices=["safe", "nominal", "maneuver", "SAFE", "NOMINAL", "MANEUVER"])
+    cmd.add_argument(
+        "--frame", choices=["eci", "orbit", "lvlh", "ground_point"], help="MANEUVER target frame"
+    )
+    cmd.add_argument("--direction", type=float, nargs=3, metavar=("X", "Y", "Z"), help="unit target vector")
+    cmd.add_argument("--lat", type=float, help="ground point latitude, deg")
+    cmd.add_argument("--lon", type=float, help="ground point longitude, deg")
+    cmd.add_argument("--alt", type=float, default=0.0, help="ground point altitude, m")
+    cmd.add_argument("--at", type=float, default=0.0, help="execute at this sim time, s (0: at once)")
+    cmd.add_argument("--domain-id", type=int, required=True, help="ROS domain of the running graph")
+    cmd.add_argument("--timeout", type=float, default=10.0, help="wall seconds to wait for the answer")
+    cmd.set_defaults(func=_cmd_cmd)
     report = sub.add_parser("report", help="plots and report.html of a finished run directory")
     report.add_argument("run_dir", help="directory written by `sil run --out`")
     report.set_defaults(func=_cmd_report)

@@ -60,7 +60,10 @@ def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str
             "environment": d["environment"],
         },
         SENSORS: common | scn.node_params["sensors"] | {"seed": scn.seed},
-        ACS: common | scn.node_params["acs"] | {"period_s": d["lockstep"]["period_s"]},
+        ACS: common
+        | scn.node_params["acs"]
+        # the on-board clock: period of the control step, and UTC at t = 0 (synchronised to GPS time)
+        | {"period_s": d["lockstep"]["period_s"], "epoch_utc": d["environment"]["epoch_utc"]},
         GROUND: common
         | scn.node_params["ground"]
         | {"telemetry_log": str(out_dir / "ground_telemetry.jsonl")},

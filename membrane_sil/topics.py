@@ -52,7 +52,7 @@ TOPICS: tuple[Topic, ...] = (
         (ACS, RECORDER),
     ),
     Topic("/sensors/sync", "membrane_sil_interfaces/msg/StepSync", SENSORS, (ACS, RECORDER)),
-    Topic("/acs/actuator_cmd", "membrane_sil_interfaces/msg/ActuatorCommand", ACS, (SIM, RECORDER)),
+    Topic("/acs/actuator_cmd", "membrane_sil_interfaces/msg/ActuatorCommand", ACS, (SIM, GROUND, RECORDER)),
     Topic("/acs/attitude_estimate", "membrane_sil_interfaces/msg/AttitudeEstimate", ACS, (RECORDER,)),
     Topic("/acs/status", "membrane_sil_interfaces/msg/AcsStatus", ACS, (GROUND, RECORDER)),
     Topic("/acs/mode_ack", "membrane_sil_interfaces/msg/ModeAck", ACS, (GROUND, RECORDER)),
@@ -62,6 +62,7 @@ TOPICS: tuple[Topic, ...] = (
 BY_NAME: dict[str, Topic] = {t.name: t for t in TOPICS}
 
 READY_TOPIC = "/sil/ready"
+SEND_COMMAND_SERVICE = "/ground/send_command"  # membrane_sil_interfaces/srv/SendModeCommand
 READY_MSGTYPE = "membrane_sil_interfaces/msg/NodeReady"
 
 SENSOR_TOPICS: tuple[str, ...] = tuple(

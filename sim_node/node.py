@@ -19,10 +19,10 @@ from typing import Any
 import numpy as np
 from rclpy.duration import Duration
 
+from membrane_sil import astro as sun
 from membrane_sil import membrane_layout, rosnode, simtime
 from membrane_sil.params import load_yaml
 from membrane_sil.topics import GRAPH_NODES, SIM
-from sim_node import sun
 from sim_node.plant_factory import make_plant
 from sim_node.plant_interface import PlantStateError, PlantTruth
 from sim_node.stepper import Stepper

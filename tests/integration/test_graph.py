@@ -200,3 +200,48 @@ def test_node_crash_is_reported_and_the_bag_kept(tmp_path: Path, ros_domain: int
     s = json.loads((out / "summary.json").read_text())
     assert s["exit_status"].startswith("node_crashed: acs_node")
     assert topic_counts(Path(s["bag"]))["/truth/state"] > 10
+
+
+def test_sil_cmd_against_a_running_graph(tmp_path: Path, ros_domain: int) -> None:
+    out = tmp_path / "cmd"
+    p = _start(out, ros_domain)
+    try:
+        _wait_stepping(out)
+
+        def cmd(*args: str) -> subprocess.CompletedProcess[str]:
+            return subprocess.run(
+                sil_command("cmd", *args, "--domain-id", str(ros_domain)),
+                capture_output=True,
+                text=True,
+                timeout=60,
+                env=graph_environment(ros_domain),
+                cwd=ROOT,
+            )
+
+        ok = cmd("nominal")
+        assert ok.returncode == 0, ok.stdout + ok.stderr
+        assert "accepted by the ACS: executed: NOMINAL" in ok.stdout
+        bad = cmd("maneuver", "--frame", "eci", "--direction", "0", "0", "2")
+        assert bad.returncode == 2 and "not a unit vector" in bad.stderr
+        later = cmd("safe", "--at", "1e6")
+        assert later.returncode == 0 and "queued for t=1e+06 s" in later.stdout
+    finally:
+        p.send_signal(signal.SIGINT)
+        p.communicate(timeout=60)
+    events = [json.loads(line) for line in (out / "ground_telemetry.jsonl").read_text().splitlines()]
+    assert any(e["event"] == "mode" and e["mode"] == "NOMINAL" for e in events)
+    assert any(e["event"] == "telemetry" for e in events)
+    s = json.loads((out / "summary.json").read_text())
+    assert s["message_counts"]["/ground/mode_cmd"] == 3  # timeline command + two interactive ones
+
+
+def test_sil_cmd_without_a_graph(ros_domain: int) -> None:
+    p = subprocess.run(
+        sil_command("cmd", "safe", "--domain-id", str(ros_domain), "--timeout", "2"),
+        capture_output=True,
+        text=True,
+        timeout=60,
+        env=graph_environment(ros_domain),
+        cwd=ROOT,
+    )
+    assert p.returncode == 2 and "no running graph answered" in p.stderr

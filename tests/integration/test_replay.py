@@ -66,7 +66,9 @@ def test_acs_replay_identity_and_diff(recorded: Path, tmp_path: Path) -> None:
     assert "identical" in same.stdout
     report = tmp_path / "diff.json"
     changed = subprocess.run(
-        sil_command("replay", str(recorded), "--acs", "--set", "acs.safe.bdot_gain=1.0e9", "--json", str(report)),
+        sil_command(
+            "replay", str(recorded), "--acs", "--set", "acs.safe.bdot_gain=1.0e9", "--json", str(report)
+        ),
         capture_output=True,
         text=True,
         cwd=ROOT,

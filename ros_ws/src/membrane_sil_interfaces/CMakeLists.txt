@@ -8,9 +8,12 @@ find_package(geometry_msgs REQUIRED)
 
 file(GLOB _msg_files RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg")
 list(SORT _msg_files)
+file(GLOB _srv_files RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv")
+list(SORT _srv_files)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   ${_msg_files}
+  ${_srv_files}
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -60,3 +60,51 @@ def in_cylindrical_shadow(position_eci: FloatArray, sun_direction: FloatArray, e
         return False
     perpendicular = position_eci - along * sun_direction
     return float(perpendicular @ perpendicular) < earth_radius_m * earth_radius_m
+
+
+# -- Earth rotation and ground points (for sunlight-reflection targets) --------------------------
+EARTH_ROTATION_RADPS = 7.2921150e-5
+WGS84_A_M = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+
+
+def gmst_rad(jd_ut1: float) -> float:
+    """Greenwich mean sidereal time (IAU 1982, Vallado eq. 3-47), rad; UT1 ~ UTC here."""
+    t = (jd_ut1 - JD_J2000) / 36525.0
+    seconds = 67310.54841 + (876600.0 * 3600.0 + 8640184.812866) * t + 0.093104 * t * t - 6.2e-6 * t**3
+    return math.radians((seconds % 86400.0) / 240.0)
+
+
+def geodetic_to_ecef(latitude_deg: float, longitude_deg: float, altitude_m: float = 0.0) -> FloatArray:
+    lat, lon = math.radians(latitude_deg), math.radians(longitude_deg)
+    e2 = WGS84_F * (2.0 - WGS84_F)
+    n = WGS84_A_M / math.sqrt(1.0 - e2 * math.sin(lat) ** 2)
+    return np.array(
+        [
+            (n + altitude_m) * math.cos(lat) * math.cos(lon),
+            (n + altitude_m) * math.cos(lat) * math.sin(lon),
+            (n * (1.0 - e2) + altitude_m) * math.sin(lat),
+        ]
+    )
+
+
+def ecef_to_eci(r_ecef: FloatArray, jd: float) -> FloatArray:
+    """Rotation about z by GMST (no precession, nutation or polar motion: ~0.01 deg class)."""
+    g = gmst_rad(jd)
+    c, s = math.cos(g), math.sin(g)
+    return np.array([c * r_ecef[0] - s * r_ecef[1], s * r_ecef[0] + c * r_ecef[1], r_ecef[2]])
+
+
+def reflection_normal(
+    sun_direction: FloatArray, position_eci: FloatArray, target_eci: FloatArray
+) -> FloatArray:
+    """Mirror normal that reflects sunlight onto the target: the bisector of the directions to the
+    Sun and to the target (firefly_mission.md §1.6), unit vector in eci."""
+    to_target = target_eci - position_eci
+    to_target = to_target / np.linalg.norm(to_target)
+    s = sun_direction / np.linalg.norm(sun_direction)
+    n = s + to_target
+    norm = float(np.linalg.norm(n))
+    if norm < 1e-9:
+        raise ValueError("Sun and target are opposite: no reflecting attitude")
+    return n / norm
