@@ -4,6 +4,8 @@ VENV ?= $(CURDIR)/.venv
 BIN := $(VENV)/bin
 SCENARIO ?= scenarios/maneuver_10deg.yaml
 OUT ?= bags/demo
+# The demo runs the first DEMO_DURATION s of the scenario (the full 4000 s maneuver: DEMO_DURATION=4000).
+DEMO_DURATION ?= 600
 PYTEST_ARGS ?=
 
 .PHONY: setup demo test lint unit integration lock clean
@@ -14,7 +16,7 @@ setup:
 # The demo's output folder is replaced on every run.
 demo: setup
 	rm -rf $(OUT)
-	$(BIN)/sil run $(SCENARIO) --out $(OUT)
+	$(BIN)/sil run $(SCENARIO) --out $(OUT) --set duration_s=$(DEMO_DURATION)
 
 lint: setup
 	$(BIN)/ruff check .

@@ -154,10 +154,19 @@ class FlightSoftware:
             dipole = C.spin_axis_pd(
                 self.estimator.q, rate, target, self.b_last, float(g["kp"]), float(g["kd"])
             )
+        loop_currents = np.zeros(self.loop_count)
+        open_loop = self.p.get("open_loop", {})
+        if open_loop.get("enabled", False):
+            dipole = np.asarray(open_loop["mtq_dipole_am2"], dtype=float)
+            loop_currents = np.full(self.loop_count, float(open_loop["loop_current_a"]))
         if not np.all(np.isfinite(dipole)):
             self.modes.fdir("non-finite actuator command")
             dipole = np.zeros(3)
         dipole, saturated = C.saturate(dipole, limit)
+        current_limit = float(self.p["limits"]["loop_current_a"])
+        if loop_currents.size and np.max(np.abs(loop_currents)) > current_limit:
+            loop_currents = np.clip(loop_currents, -current_limit, current_limit)
+            saturated = True
         if saturated:
             self.saturation_time_s += self.period_s
         err = -1.0
@@ -169,7 +178,7 @@ class FlightSoftware:
             step=frame.step,
             time_ns=frame.time_ns,
             mtq_dipole=dipole,
-            loop_currents=np.zeros(self.loop_count),
+            loop_currents=loop_currents,
             mode=self.modes.mode,
             mode_reason=self.modes.reason,
             mode_changes=self.modes.mode_changes,

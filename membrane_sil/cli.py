@@ -153,6 +153,27 @@ def _cmd_cmd(args: argparse.Namespace) -> int:
     return 0 if a.accepted else 1
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    rest = list(args.rest)
+    if args.what == "graph":
+        from membrane_sil.bench import graph
+
+        return graph(rest)
+    if args.what == "plant":
+        from sim_node.plant.bench import main as plant_bench
+
+        return int(plant_bench(rest))
+    from membrane_sil.bench_acs import main as acs_bench
+
+    return int(acs_bench(rest))
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from sim_node.plant.validation import main as validate
+
+    return int(validate(list(args.rest)))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sil", description="membrane_sil software-in-the-loop runner")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -206,6 +227,13 @@ def build_parser() -> argparse.ArgumentParser:
     cmd.add_argument("--domain-id", type=int, required=True, help="ROS domain of the running graph")
     cmd.add_argument("--timeout", type=float, default=10.0, help="wall seconds to wait for the answer")
     cmd.set_defaults(func=_cmd_cmd)
+    bench = sub.add_parser("bench", help="benchmarks that print figures: graph, plant, acs (--json FILE)")
+    bench.add_argument("what", choices=["graph", "plant", "acs"])
+    bench.add_argument("rest", nargs=argparse.REMAINDER, help="options of that benchmark (--help)")
+    bench.set_defaults(func=_cmd_bench)
+    val = sub.add_parser("validate", help="the plant against the thesis's validation targets (V1-V40)")
+    val.add_argument("rest", nargs=argparse.REMAINDER, help="[--cases V1,V2,...] [--json FILE] [--quick]")
+    val.set_defaults(func=_cmd_validate)
     report = sub.add_parser("report", help="plots and report.html of a finished run directory")
     report.add_argument("run_dir", help="directory written by `sil run --out`")
     report.set_defaults(func=_cmd_report)

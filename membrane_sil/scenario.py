@@ -66,6 +66,7 @@ CONSTRAINTS: dict[str, tuple[Callable[[Any], bool], str]] = {
     "orbit.inclination_deg": (lambda v: 0.0 <= v <= 180.0, "must be in [0, 180] deg"),
     "orbit.raan_deg": (lambda v: -360.0 <= v <= 360.0, "must be in [-360, 360] deg"),
     "orbit.phase_deg": (lambda v: -360.0 <= v <= 360.0, "must be in [-360, 360] deg"),
+    "initial.base_attitude": (lambda v: v in ("orbit_plane", "lvlh"), "must be 'orbit_plane' or 'lvlh'"),
     "initial.tilt_deg": (lambda v: 0.0 <= v <= 90.0, "must be in [0, 90] deg"),
     "initial.spin_rate_radps": (lambda v: 0.0 <= v <= 1.0, "must be in [0, 1] rad/s"),
     "environment.epoch_utc": (_iso_date, "must be an ISO 8601 date-time, e.g. 2026-03-20T12:00:00"),

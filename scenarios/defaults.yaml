@@ -28,7 +28,9 @@ environment:
   shadow_earth_radius_m: 6378137.0   # cylindrical shadow radius (WGS-84 equatorial)
 
 initial:
-  tilt_deg: 10.0            # spin axis tilt from the orbit normal about the orbit-plane x axis
+  base_attitude: orbit_plane  # orbit_plane: spin axis on the orbit normal (thesis Ch. 4, 5.3);
+                              # lvlh: spin axis to nadir, body x on the orbit normal, turning at orbit rate (5.2)
+  tilt_deg: 10.0            # spin axis tilt from the base attitude about its x axis
   spin_rate_radps: 0.1      # thesis erratum: Table 4-1 prints 0.01; everything else needs 0.1
   transverse_rate_radps: [0.0, 0.0]   # extra body x, y rate (tumble), rad/s
 

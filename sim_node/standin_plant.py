@@ -53,11 +53,20 @@ class StandinPlant:
         self._orbit_axes = orbit_to_eci(
             math.radians(orbit["inclination_deg"]), math.radians(orbit["raan_deg"])
         )
-        # Spin axis along the orbit normal, tilted about the orbit-plane x axis.
+        # Base attitude (orbit plane: z on the orbit normal; LVLH in the thesis's order: x on the orbit
+        # normal, z to nadir, turning at orbit rate), then a rigid tilt about the base x axis.
         tilt = Q.from_axis_angle([1.0, 0.0, 0.0], math.radians(initial["tilt_deg"]))
-        self._q = Q.multiply(Q.from_matrix(self._orbit_axes), tilt)
         transverse = list(initial["transverse_rate_radps"])
         self._w = np.array([transverse[0], transverse[1], float(initial["spin_rate_radps"])])
+        base = self._orbit_axes
+        if initial.get("base_attitude", "orbit_plane") == "lvlh":
+            r, _ = self._orbit(0.0)
+            normal = self._orbit_axes[:, 2]
+            nadir = -r / np.linalg.norm(r)
+            base = np.column_stack([normal, np.cross(nadir, normal), nadir])
+        self._q = Q.multiply(Q.from_matrix(base), tilt)
+        if initial.get("base_attitude", "orbit_plane") == "lvlh":  # + n_o about the orbit normal
+            self._w = self._w + self._mean_motion * Q.rotate_inverse(self._q, self._orbit_axes[:, 2])
         self._t = 0.0
         self._rest = self._membrane_rest_positions()
         self._last = ActuatorInput(np.zeros(3), np.zeros(len(self._loop_area)))

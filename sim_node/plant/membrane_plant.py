@@ -389,6 +389,7 @@ def create(params: dict[str, Any], orbit: dict[str, Any], initial: dict[str, Any
     data["initial"] |= {
         "spin_rate_rad_s": float(initial["spin_rate_radps"]),
         "tilt_deg": float(initial["tilt_deg"]),
+        "base_attitude": str(initial.get("base_attitude", "orbit_plane")),
     }
     wx, wy = (float(w) for w in initial["transverse_rate_radps"])
     return MembranePlant(parameters_from_dict(data), initial_angular_velocity_offset_body=[wx, wy, 0.0])

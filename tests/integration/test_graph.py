@@ -28,7 +28,8 @@ pytestmark = pytest.mark.ros
 
 
 def test_lockstep_run_keeps_every_step(tmp_path: Path, ros_domain: int) -> None:
-    rc, output, s = sil_run(tmp_path / "run", ros_domain, "duration_s=30")
+    # the fast stand-in plant: this tests the graph's mechanics; 80 s covers the t = 70 s command
+    rc, output, s = sil_run(tmp_path / "run", ros_domain, "duration_s=80", "plant_model=standin")
     assert rc == 0, output
     for key in (
         "scenario",
@@ -42,19 +43,19 @@ def test_lockstep_run_keeps_every_step(tmp_path: Path, ros_domain: int) -> None:
     ):
         assert key in s
     assert s["exit_status"] == "completed" and s["lockstep_misses"] == 0
-    assert s["sim_duration_s"] == pytest.approx(30.0)
+    assert s["sim_duration_s"] == pytest.approx(80.0)
     assert set(s["node_exit_codes"].values()) == {0}  # clean shutdown of every node
-    assert s["final_mode"] == "MANEUVER"  # the timeline's command executed at t = 10 s
+    assert s["final_mode"] == "MANEUVER"  # the timeline's command executed at t = 70 s
 
     bag = Path(s["bag"])
     counts = topic_counts(bag)
     assert set(counts) == {t.name for t in TOPICS}
     truth = [m for _, m in messages(bag, "/truth/state")]
-    assert [m.step for m in truth] == list(range(301))
+    assert [m.step for m in truth] == list(range(801))
     commands = [m for _, m in messages(bag, "/acs/actuator_cmd")]
-    assert [m.step for m in commands] == list(range(301))  # one per published state (last one unused)
+    assert [m.step for m in commands] == list(range(801))  # one per published state (last one unused)
     clock = [m.clock.sec * 10**9 + m.clock.nanosec for _, m in messages(bag, "/clock")]
-    assert clock == [k * 100_000_000 for k in range(301)]  # strictly monotonic, exact steps
+    assert clock == [k * 100_000_000 for k in range(801)]  # strictly monotonic, exact steps
     applied = [(m.mtq_dipole_applied.x, m.mtq_dipole_applied.y, m.mtq_dipole_applied.z) for m in truth[1:]]
     sent = [(m.mtq_dipole.x, m.mtq_dipole.y, m.mtq_dipole.z) for m in commands[:-1]]
     assert applied == sent  # state k+1 was integrated with exactly the command stamped k

@@ -1,0 +1,62 @@
+"""`sil bench graph`: run a scenario through the whole graph in lockstep and print the figures
+(real-time factor, wall time per control step, lockstep misses, CPU and peak memory of every
+process). A benchmark, not a test: it prints, it does not assert."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+from membrane_sil.scenario import ROOT, ScenarioError, load_scenario
+
+
+def graph(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="sil bench graph")
+    ap.add_argument("--scenario", default=str(ROOT / "scenarios" / "maneuver_10deg.yaml"))
+    ap.add_argument(
+        "--duration", type=float, default=3300.0, help="sim seconds (default: the 3300 s maneuver)"
+    )
+    ap.add_argument("--set", action="append", metavar="KEY=VALUE", default=[])
+    ap.add_argument("--json", metavar="FILE")
+    ap.add_argument("--keep", metavar="DIR", help="keep the run output here (default: a temporary folder)")
+    args = ap.parse_args(argv)
+    try:
+        scn = load_scenario(args.scenario, [f"duration_s={args.duration}", *args.set])
+    except ScenarioError as e:
+        print(f"sil bench graph: {e}", file=sys.stderr)
+        return 2
+    from membrane_sil.runner import run_scenario
+
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(args.keep) if args.keep else Path(tmp) / "run"
+        result = run_scenario(scn, out, progress=True, report=False)
+        s = result.summary
+    steps = round(s["sim_duration_s"] / s["period_s"]) if s["period_s"] else 0
+    resources = s["node_resources"]
+    rss_total = sum(r["max_rss_mb"] for r in resources.values())
+    figures = {
+        "scenario": s["scenario"],
+        "plant_model": s["plant_model"],
+        "sim_duration_s": s["sim_duration_s"],
+        "wall_time_s": s["wall_time_s"],
+        "real_time_factor": s["real_time_factor"],
+        "control_steps": steps,
+        "wall_ms_per_step": round(1e3 * s["wall_time_s"] / steps, 3) if steps else None,
+        "lockstep_misses": s["lockstep_misses"],
+        "exit_status": s["exit_status"],
+        "processes": resources,
+        "peak_rss_total_mb": round(rss_total, 1),
+    }
+    print(f"graph benchmark: {figures['scenario']} ({figures['plant_model']} plant), {steps} control steps")
+    print(f"  real-time factor   {figures['real_time_factor']:.2f}x  ({figures['wall_time_s']:.1f} s wall)")
+    print(f"  wall per step      {figures['wall_ms_per_step']} ms")
+    print(f"  lockstep misses    {figures['lockstep_misses']}")
+    for name, r in resources.items():
+        print(f"  {name:<16} cpu {r['cpu_s']:8.2f} s   peak RSS {r['max_rss_mb']:7.1f} MB")
+    print(f"  all processes      peak RSS sum {rss_total:.1f} MB (upper bound of the simultaneous total)")
+    if args.json:
+        Path(args.json).write_text(json.dumps(figures, indent=2) + "\n")
+    return 0 if s["exit_status"] == "completed" else 1

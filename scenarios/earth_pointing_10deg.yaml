@@ -1,0 +1,16 @@
+# Earth pointing at i = 10 deg (thesis §5.2.2, V28-V29): the sin(i) terms of the field disturb the
+# feed-forward; the thesis (feed-forward only) reaches 14.0 deg and a 0.330 m corner amplitude.
+name: earth_pointing_10deg
+description: NOMINAL Earth pointing over one orbit at i = 10 deg, LVLH start.
+duration_s: 6301.0
+seed: 1
+orbit:
+  inclination_deg: 10.0
+initial:
+  base_attitude: lvlh
+  tilt_deg: 0.0
+metrics:
+  convergence_threshold_deg: 15.0
+ground:
+  timeline:
+    - {t: 0.0, mode: NOMINAL}

@@ -1,0 +1,17 @@
+# Earth pointing at i = 0 deg (thesis §5.2.2, V26-V27): spin axis to nadir, turning at orbit rate,
+# with the feed-forward dipole and current plus feedback. Thesis (feed-forward only, truth, no
+# limits): max alpha_hb1 0.371 deg, corner 0.261 m. Acceptance: within 0.5 deg of nadir over one orbit.
+name: earth_pointing_eq
+description: NOMINAL Earth pointing over one orbit at i = 0 deg, LVLH start.
+duration_s: 6301.0          # one orbit at 1000 km (n_o = 9.971e-4 rad/s)
+seed: 1
+orbit:
+  inclination_deg: 0.0
+initial:
+  base_attitude: lvlh
+  tilt_deg: 0.0
+metrics:
+  convergence_threshold_deg: 0.5
+ground:
+  timeline:
+    - {t: 0.0, mode: NOMINAL}

@@ -1,0 +1,19 @@
+# A 600 s star-tracker outage in NOMINAL Earth pointing: the filter must ride through on the
+# magnetometer and the gyros and re-converge afterwards (issue 4 acceptance).
+name: star_tracker_outage
+description: NOMINAL at i = 0 deg with the star tracker off from t = 1000 s to 1600 s.
+duration_s: 2400.0
+seed: 1
+orbit:
+  inclination_deg: 0.0
+initial:
+  base_attitude: lvlh
+  tilt_deg: 0.0
+metrics:
+  convergence_threshold_deg: 0.5
+sensors:
+  faults:
+    - {t: 1000.0, sensor: star_tracker, fault: "off", duration_s: 600.0}
+ground:
+  timeline:
+    - {t: 0.0, mode: NOMINAL}

@@ -1,0 +1,17 @@
+# Thesis EM case 2 (Table 4-5, §4.5.5; V17-V20: alpha max 10.0 deg, corner 0.0315 m): constant open-loop
+# m_b = [200.0, 0.0, 0.0] A m^2 and loop current 0.0 A, i = 99.5 deg, 10 deg initial tilt, gravity on.
+# The thesis does not state the run length; sil validate compares envelopes and maxima.
+name: thesis_em_case2
+description: Thesis Table 4-5 case 2, open loop through the whole graph.
+duration_s: 3000.0
+seed: 1
+initial:
+  tilt_deg: 10.0
+acs:
+  limits:
+    mtq_dipole_am2: 10000.0
+    loop_current_a: 100.0
+  open_loop:
+    enabled: true
+    mtq_dipole_am2: [200.0, 0.0, 0.0]
+    loop_current_a: 0.0
