@@ -1,16 +1,25 @@
 """The flight software's per-step cycle, ROS-free: measurements of one control step in,
-actuator command, status and estimate out. Runs unchanged in acs_node and in replay."""
+actuator command, status and estimate out. Runs unchanged in acs_node and in `sil replay --acs`.
+
+Per step: feed the step's measurements to the attitude estimator (multiplicative EKF, on-board
+field and orbit models: acs_node/estimation, docs/estimator.md) in stamp order; run FDIR; execute
+due time-tagged commands; compute the target; run the mode's control law (acs_node/control,
+docs/control.md); respect the actuator limits.
+"""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from acs_node import standin_control as C
+from acs_node.control.controller import Controllers
+from acs_node.estimation.estimator import AttitudeEstimator
+from acs_node.fdir import Fdir
 from acs_node.mode_manager import Ack, ModeManager
 from membrane_sil import astro
 from membrane_sil import quaternion as Q
@@ -26,6 +35,9 @@ from membrane_sil.commands import (
 )
 
 FloatArray = NDArray[np.float64]
+DEFAULT_MEMBRANE_PARAMS = Path(__file__).resolve().parent.parent / "sim_node" / "params" / "membrane.yaml"
+# order of measurements with equal stamps: the gyro propagates first
+_ORDER = {"gyro": 0, "star_tracker": 1, "magnetometer": 2, "gps": 3, "sun_sensor": 4}
 
 
 @dataclass
@@ -35,11 +47,12 @@ class SensorFrame:
     time_ns: int
     step: int
     gyro: list[tuple[int, FloatArray]] = field(default_factory=list)
-    star_tracker: list[tuple[int, FloatArray, bool]] = field(default_factory=list)
+    star_tracker: list[tuple[int, FloatArray, bool, FloatArray]] = field(default_factory=list)
     magnetometer: list[tuple[int, FloatArray]] = field(default_factory=list)
     gps: list[tuple[int, FloatArray, FloatArray, bool]] = field(default_factory=list)
     membrane_camera: list[tuple[int, FloatArray, FloatArray, bool]] = field(default_factory=list)
     sun_sensor: list[tuple[int, FloatArray, bool]] = field(default_factory=list)
+    mtq_telemetry: list[tuple[int, FloatArray]] = field(default_factory=list)
 
 
 @dataclass
@@ -60,6 +73,9 @@ class ControlOutput:
     rejected_commands: int
     attitude_eci: FloatArray
     rate_body: FloatArray
+    gyro_bias: FloatArray
+    covariance: FloatArray
+    nis: float
     acks: list[Ack]
 
 
@@ -68,15 +84,21 @@ class FlightSoftware:
         self.p = params
         self.period_s = period_s
         self.modes = ModeManager()
-        self.estimator = C.StandinEstimator()
-        self.loop_count = int(params["loop_count"])
-        self.b_prev: FloatArray | None = None
+        self.estimator = AttitudeEstimator(params["estimator"])
+        limits = params["limits"]
+        control = dict(params["control"])
+        control["limits"] = dict(control.get("limits", {})) | {
+            "mtq_dipole_am2": limits["mtq_dipole_am2"],
+            "loop_current_a": limits["loop_current_a"],
+        }
+        membrane = params.get("membrane_params_file") or str(DEFAULT_MEMBRANE_PARAMS)
+        self.controllers = Controllers(control, membrane)  # the linear model, built from the parameter file
+        self.loop_count = self.controllers.n_loops
+        self.fdir = Fdir(params["fdir"])
         self.b_last: FloatArray | None = None
-        self.b_prev_t = 0
-        self.b_last_t = 0
-        self.orbit_r: FloatArray | None = None
-        self.orbit_v: FloatArray | None = None
-        self.last_gyro_ns: int | None = None
+        self.camera: tuple[FloatArray, FloatArray] | None = None
+        self.mtq_in_force = np.zeros(3)  # the command applied over the step that just ended
+        self.currents_in_force = np.zeros(self.loop_count)
         self.saturation_time_s = 0.0
         self.epoch_jd = astro.parse_epoch(str(params.get("epoch_utc", "2026-03-20T12:00:00")))
         self.now_s = 0.0
@@ -85,11 +107,54 @@ class FlightSoftware:
         """A ground command arrived at sim time `now_ns`; returns its acknowledgement(s)."""
         return self.modes.receive(req, now_ns * 1e-9)
 
-    def _target_eci(self) -> FloatArray | None:
-        mode, req = self.modes.mode, self.modes.active
-        if mode == SAFE or self.orbit_r is None or self.orbit_v is None:
+    # -- estimation -----------------------------------------------------------------------------
+    def _feed(self, frame: SensorFrame) -> None:
+        items: list[tuple[int, int, str, tuple[Any, ...]]] = []
+        items += [(t, _ORDER["gyro"], "gyro", (w,)) for t, w in frame.gyro]
+        items += [(t, _ORDER["star_tracker"], "star_tracker", (q, v, s)) for t, q, v, s in frame.star_tracker]
+        own = self._own_field()
+        items += [(t, _ORDER["magnetometer"], "magnetometer", (b - own,)) for t, b in frame.magnetometer]
+        items += [(t, _ORDER["gps"], "gps", (r, v, f)) for t, r, v, f in frame.gps]
+        items += [(t, _ORDER["sun_sensor"], "sun_sensor", (d, v)) for t, d, v in frame.sun_sensor]
+        est = self.estimator
+        for t, _, kind, args in sorted(items, key=lambda i: (i[0], i[1])):
+            getattr(est, kind)(t, *args)
+        if frame.magnetometer:
+            self.b_last = frame.magnetometer[-1][1] - own
+        for _, indices, displacement, valid in frame.membrane_camera:
+            if valid:
+                self.camera = (np.asarray(indices), np.asarray(displacement))
+
+    def _own_field(self) -> FloatArray:
+        """Field of our own MTQ (dipole at its position) and wire loops at the magnetometer, T, body,
+        for the command applied while the sample was taken."""
+        c = self.p.get("magnetometer_compensation", {})
+        if not c.get("enabled", False):
+            return np.zeros(3)
+        r = np.asarray(c["magnetometer_position_body_m"], float) - np.asarray(c["mtq_position_body_m"], float)
+        d = float(np.linalg.norm(r))
+        u = r / d
+        m = self.mtq_in_force
+        b = 1e-7 * (3.0 * u * float(u @ m) - m) / d**3  # mu0 / 4 pi = 1e-7
+        loops = np.asarray(c["loop_coefficients_t_per_a"], float).reshape(-1, 3)
+        return b + self.currents_in_force[: len(loops)] @ loops
+
+    def _camera_for_model(self) -> FloatArray | None:
+        """The camera's displacements of the particles the modal estimate uses (None if not all seen)."""
+        if self.camera is None:
             return None
-        r, v = self.orbit_r, self.orbit_v
+        indices, displacement = self.camera
+        where = {int(i): k for k, i in enumerate(indices)}
+        wanted = self.controllers.camera_indices
+        if not all(int(i) in where for i in wanted):
+            return None
+        return displacement[[where[int(i)] for i in wanted]]
+
+    # -- targets --------------------------------------------------------------------------------
+    def _target_eci(self, r: FloatArray | None, v: FloatArray | None) -> FloatArray | None:
+        mode, req = self.modes.mode, self.modes.active
+        if mode == SAFE or r is None or v is None:
+            return None
         nadir = -r / np.linalg.norm(r)
         if mode == NOMINAL:
             return nadir
@@ -118,71 +183,78 @@ class FlightSoftware:
             return astro.reflection_normal(astro.sun_direction_eci(jd), r, point)
         return None
 
+    # -- one step -------------------------------------------------------------------------------
     def step(self, frame: SensorFrame) -> ControlOutput:
         now_s = self.now_s = frame.time_ns * 1e-9
         acks = self.modes.due(now_s)
-        for t, rate in frame.gyro:
-            self.estimator.gyro(t, rate)
-            self.last_gyro_ns = t
-        for t, q_measured, valid in frame.star_tracker:
-            if valid:
-                self.estimator.star_tracker(t, q_measured)
-        for t, b in frame.magnetometer:
-            self.b_prev, self.b_prev_t = self.b_last, self.b_last_t
-            self.b_last, self.b_last_t = b, t
-        for _t, r, v, fix in frame.gps:
-            if fix:
-                self.orbit_r, self.orbit_v = r, v
+        self._feed(frame)
+        est = self.estimator
+        valid = bool(est.valid)
+        q = est.attitude_eci if valid else None
+        rate = est.rate_body if valid else (frame.gyro[-1][1] if frame.gyro else np.zeros(3))
+        for event in self.fdir.check(
+            frame.time_ns,
+            rate,
+            [t for t, _ in frame.gyro],
+            [t for t, _, ok, _ in frame.star_tracker if ok],
+            [m for _, m in frame.mtq_telemetry],
+            self.mtq_in_force,
+            estimator_diverged=bool(est.diverged),
+        ):
+            self.modes.fdir(event)
 
-        rate = self.estimator.rate
-        fdir = self.p["fdir"]
-        if float(np.linalg.norm(rate)) > float(fdir["max_rate_radps"]):
-            self.modes.fdir(f"body rate {np.linalg.norm(rate):.3f} rad/s above {fdir['max_rate_radps']}")
-        gyro_age = now_s - (self.last_gyro_ns or 0) * 1e-9
-        if frame.step > 0 and gyro_age > float(fdir["sensor_timeout_s"]):
-            self.modes.fdir(f"gyro silent for {gyro_age:.1f} s")
-
-        target = self._target_eci()
-        limit = float(self.p["limits"]["mtq_dipole_am2"])
+        orbit = est.orbit_position_velocity(frame.time_ns)
+        r, v = orbit if orbit is not None else (None, None)
+        target = self._target_eci(r, v)
         dipole: FloatArray = np.zeros(3)
-        if self.modes.mode == SAFE:
-            if self.b_last is not None and self.b_prev is not None:
-                dt = (self.b_last_t - self.b_prev_t) * 1e-9
-                dipole = C.bdot(self.b_last, self.b_prev, dt, float(self.p["safe"]["bdot_gain"]))
-        elif target is not None and self.estimator.q is not None and self.b_last is not None:
-            g = self.p["pointing"]
-            dipole = C.spin_axis_pd(
-                self.estimator.q, rate, target, self.b_last, float(g["kp"]), float(g["kd"])
-            )
-        loop_currents = np.zeros(self.loop_count)
+        currents: FloatArray = np.zeros(self.loop_count)
+        saturated = False
         open_loop = self.p.get("open_loop", {})
+        b = self.b_last
         if open_loop.get("enabled", False):
             dipole = np.asarray(open_loop["mtq_dipole_am2"], dtype=float)
-            loop_currents = np.full(self.loop_count, float(open_loop["loop_current_a"]))
-        if not np.all(np.isfinite(dipole)):
+            currents = np.full(self.loop_count, float(open_loop["loop_current_a"]))
+        elif self.modes.mode == SAFE or q is None or b is None or r is None or v is None:
+            if b is not None:  # SAFE damps with rate and field only: attitude and orbit may be unknown
+                unknown = np.zeros(3)
+                dipole, currents, saturated, _ = self.controllers.safe(
+                    q if q is not None else np.array([0.0, 0.0, 0.0, 1.0]),
+                    rate,
+                    b,
+                    r if r is not None else unknown,
+                    v if v is not None else unknown,
+                    None,
+                    None,
+                    now_s,
+                )
+        else:
+            modal = self.controllers.estimate(q, rate, r, v, self._camera_for_model(), now_s, target)
+            law = self.controllers.nominal if self.modes.mode == NOMINAL else self.controllers.maneuver
+            dipole, currents, saturated, _ = law(q, rate, b, r, v, modal, target, now_s)
+        dipole = np.asarray(dipole, dtype=float)
+        currents = np.asarray(currents, dtype=float)
+        if not (np.all(np.isfinite(dipole)) and np.all(np.isfinite(currents))):
             self.modes.fdir("non-finite actuator command")
-            dipole = np.zeros(3)
-        dipole, saturated = C.saturate(dipole, limit)
-        current_limit = float(self.p["limits"]["loop_current_a"])
-        if loop_currents.size and np.max(np.abs(loop_currents)) > current_limit:
-            loop_currents = np.clip(loop_currents, -current_limit, current_limit)
-            saturated = True
-        if saturated:
+            dipole, currents = np.zeros(3), np.zeros(self.loop_count)
+        dipole, currents, clipped = self._limit(dipole, currents)
+        if saturated or clipped:
             self.saturation_time_s += self.period_s
+        self.mtq_in_force = dipole
+        self.currents_in_force = currents
         err = -1.0
-        q = self.estimator.q
         if target is not None and q is not None:
             axis = Q.rotate(q, [0.0, 0.0, 1.0])
             err = math.degrees(math.acos(max(-1.0, min(1.0, float(axis @ target)))))
+        nis = est.last_nis.get("star_tracker", -1.0)
         return ControlOutput(
             step=frame.step,
             time_ns=frame.time_ns,
             mtq_dipole=dipole,
-            loop_currents=loop_currents,
+            loop_currents=currents,
             mode=self.modes.mode,
             mode_reason=self.modes.reason,
             mode_changes=self.modes.mode_changes,
-            estimator_valid=self.estimator.valid,
+            estimator_valid=valid,
             pointing_error_deg=err,
             target_spin_axis_eci=target if target is not None else np.zeros(3),
             saturation_time_s=self.saturation_time_s,
@@ -190,6 +262,21 @@ class FlightSoftware:
             last_fdir_event=self.modes.last_fdir_event,
             rejected_commands=self.modes.rejected,
             attitude_eci=q if q is not None else np.array([0.0, 0.0, 0.0, 1.0]),
-            rate_body=rate,
+            rate_body=np.asarray(rate, dtype=float),
+            gyro_bias=np.asarray(est.gyro_bias, dtype=float),
+            covariance=np.asarray(est.covariance, dtype=float),
+            nis=float(nis),
             acks=acks,
         )
+
+    def _limit(self, dipole: FloatArray, currents: FloatArray) -> tuple[FloatArray, FloatArray, bool]:
+        """Last line of defence: never command beyond the limits, whatever a law asked for."""
+        m_max = float(self.p["limits"]["mtq_dipole_am2"])
+        i_max = float(self.p["limits"]["loop_current_a"])
+        clipped = bool(
+            np.any(np.abs(dipole) > m_max * (1 + 1e-12)) or np.any(np.abs(currents) > i_max * (1 + 1e-12))
+        )
+        peak = float(np.max(np.abs(dipole))) if dipole.size else 0.0
+        if peak > m_max:
+            dipole = dipole * (m_max / peak)  # keep the torque direction
+        return dipole, np.clip(currents, -i_max, i_max), clipped

@@ -48,7 +48,9 @@ def _append(frame: SensorFrame, topic: str, m: Any) -> None:
         frame.gyro.append((t, _v(m.angular_velocity)))
     elif topic == "/sensors/star_tracker":
         o = m.orientation
-        frame.star_tracker.append((t, np.array([o.x, o.y, o.z, o.w], dtype=float), bool(m.valid)))
+        frame.star_tracker.append(
+            (t, np.array([o.x, o.y, o.z, o.w], dtype=float), bool(m.valid), _v(m.sigma))
+        )
     elif topic == "/sensors/magnetometer":
         frame.magnetometer.append((t, _v(m.magnetic_field)))
     elif topic == "/sensors/gps":
@@ -56,6 +58,8 @@ def _append(frame: SensorFrame, topic: str, m: Any) -> None:
     elif topic == "/sensors/membrane_camera":
         d = np.asarray(m.edge_displacement_body, dtype=float).reshape(-1, 3)
         frame.membrane_camera.append((t, np.asarray(m.particle_indices, dtype=int), d, bool(m.valid)))
+    elif topic == "/sensors/mtq_telemetry":
+        frame.mtq_telemetry.append((t, _v(m.vector)))
     elif topic == "/sensors/sun":
         frame.sun_sensor.append((t, _v(m.sun_direction_body), bool(m.valid)))
 

@@ -12,6 +12,8 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+
 from acs_node.flight_software import ControlOutput, FlightSoftware
 from acs_node.inputs import StepAssembler, mode_request
 from membrane_sil import rosnode
@@ -98,8 +100,10 @@ class AcsNode:
             float(v) for v in out.attitude_eci
         )
         _vec(e.angular_velocity, out.rate_body)
+        _vec(e.gyro_bias, out.gyro_bias)
+        e.covariance = [float(c) for c in np.asarray(out.covariance, dtype=float).ravel()]
         e.valid = out.estimator_valid
-        e.nis = -1.0
+        e.nis = float(out.nis)
         self.endpoints.pubs["/acs/attitude_estimate"].publish(e)
         self._publish_acks(out.acks)
 

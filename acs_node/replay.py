@@ -115,7 +115,9 @@ def recorded_acs_params(bag: str | Path, sets: list[str] | tuple[str, ...] = ())
     data = custom_data(bag)
     if "membrane_sil.params.acs_node" not in data:
         raise ValueError(f"{bag}: no ACS parameters in the bag metadata (not a membrane_sil run bag?)")
-    params = (P.parse_yaml(data["membrane_sil.params.acs_node"]) or {})["acs_node"]["ros__parameters"]
+    params = P.decode_tree(
+        (P.parse_yaml(data["membrane_sil.params.acs_node"]) or {})["acs_node"]["ros__parameters"]
+    )
     for assignment in sets:
         key, value = parse_set(assignment)
         if not key.startswith("acs."):

@@ -57,6 +57,8 @@ class GroundNode:
         self.telemetry = open(path, "a") if path else None
 
     def _event(self, **fields: Any) -> None:
+        if "t" in fields:
+            fields["t"] = round(float(fields["t"]), 6)
         if self.telemetry:
             self.telemetry.write(json.dumps(fields) + "\n")
 

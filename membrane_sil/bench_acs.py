@@ -51,7 +51,9 @@ def _recorded_frames(steps: int, seed: int) -> tuple[list[SensorFrame], dict[str
             if m.sensor == "gyro":
                 frame.gyro.append((m.time_ns, np.asarray(v["angular_velocity"])))
             elif m.sensor == "star_tracker":
-                frame.star_tracker.append((m.time_ns, np.asarray(v["orientation"]), bool(v["valid"])))
+                frame.star_tracker.append(
+                    (m.time_ns, np.asarray(v["orientation"]), bool(v["valid"]), np.asarray(v["sigma"]))
+                )
             elif m.sensor == "magnetometer":
                 frame.magnetometer.append((m.time_ns, np.asarray(v["field"])))
             elif m.sensor == "gps":
@@ -64,6 +66,8 @@ def _recorded_frames(steps: int, seed: int) -> tuple[list[SensorFrame], dict[str
                 )
             elif m.sensor == "sun_sensor":
                 frame.sun_sensor.append((m.time_ns, np.asarray(v["direction"]), bool(v["valid"])))
+            elif m.sensor == "mtq_telemetry":
+                frame.mtq_telemetry.append((m.time_ns, np.asarray(v["dipole"])))
         frames.append(frame)
         plant.advance(period, ActuatorInput(np.zeros(3), np.zeros(plant.loop_count)))
     acs = P.load_ros_params(ROOT / "acs_node" / "params" / "acs.yaml", "acs_node")

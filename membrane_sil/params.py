@@ -64,6 +64,8 @@ def _ros_safe(value: Any) -> Any:
         return {k: _ros_safe(v) for k, v in value.items()}
     if isinstance(value, list) and (not value or any(isinstance(v, (Mapping, list)) for v in value)):
         return "yaml:" + yaml.safe_dump(value, default_flow_style=True).strip()
+    if value is None:  # ROS parameters have no null
+        return "yaml:null"
     return value
 
 
@@ -71,6 +73,13 @@ def decode_ros_value(value: Any) -> Any:
     if isinstance(value, str) and value.startswith("yaml:"):
         return parse_yaml(value[5:])
     return value
+
+
+def decode_tree(tree: Any) -> Any:
+    """Decode the `yaml:` strings of a nested ROS parameter block read back from a file."""
+    if isinstance(tree, Mapping):
+        return {k: decode_tree(v) for k, v in tree.items()}
+    return decode_ros_value(tree)
 
 
 def unflatten(flat: Mapping[str, Any]) -> dict[str, Any]:

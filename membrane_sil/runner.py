@@ -58,12 +58,19 @@ def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str
             "orbit": d["orbit"],
             "initial": d["initial"],
             "environment": d["environment"],
+            "actuator_faults": d["actuator_faults"],
         },
         SENSORS: common | scn.node_params["sensors"] | {"seed": scn.seed},
         ACS: common
         | scn.node_params["acs"]
         # the on-board clock: period of the control step, and UTC at t = 0 (synchronised to GPS time)
-        | {"period_s": d["lockstep"]["period_s"], "epoch_utc": d["environment"]["epoch_utc"]},
+        | {"period_s": d["lockstep"]["period_s"], "epoch_utc": d["environment"]["epoch_utc"]}
+        # the vehicle's parameter file, from which the flight software builds its own membrane model
+        | {
+            "membrane_params_file": str(out_dir / "params" / "plant.yaml")
+            if d["plant_model"] == "membrane"
+            else ""
+        },
         GROUND: common
         | scn.node_params["ground"]
         | {"telemetry_log": str(out_dir / "ground_telemetry.jsonl")},

@@ -34,6 +34,9 @@ initial:
   spin_rate_radps: 0.1      # thesis erratum: Table 4-1 prints 0.01; everything else needs 0.1
   transverse_rate_radps: [0.0, 0.0]   # extra body x, y rate (tumble), rad/s
 
+actuator_faults: []        # plant-side actuator faults: [{t: s, actuator: mtq, axis: x|y|z, kind: stuck|off,
+                           #   value_am2: A m^2 (stuck; default: the value when it began), duration_s: s}]
+
 metrics:
   convergence_threshold_deg: 0.1   # convergence_time_s: first time the pointing error stays below this
 

@@ -23,6 +23,7 @@ TOPIC_OF = {
     "gps": "/sensors/gps",
     "membrane_camera": "/sensors/membrane_camera",
     "sun_sensor": "/sensors/sun",
+    "mtq_telemetry": "/sensors/mtq_telemetry",
 }
 
 
@@ -120,6 +121,9 @@ class SensorsNode:
             _vec(msg.velocity, v["velocity"])
             msg.position_sigma_m = float(v["position_sigma_m"])
             msg.velocity_sigma_mps = float(v["velocity_sigma_mps"])
+        elif m.sensor == "mtq_telemetry":
+            msg.header.frame_id = "body"
+            _vec(msg.vector, v["dipole"])
         elif m.sensor == "sun_sensor":
             msg.header.frame_id = "body"
             _vec(msg.sun_direction_body, v["direction"])

@@ -23,6 +23,7 @@ from membrane_sil import astro as sun
 from membrane_sil import membrane_layout, rosnode, simtime
 from membrane_sil.params import load_yaml
 from membrane_sil.topics import GRAPH_NODES, SIM
+from sim_node.actuator_faults import ActuatorFaults, parse_actuator_faults
 from sim_node.plant_factory import make_plant
 from sim_node.plant_interface import PlantStateError, PlantTruth
 from sim_node.stepper import Stepper
@@ -58,7 +59,8 @@ class SimNode:
         self.exit_on_completion = bool(cfg.get("exit_on_completion", True))
         plant_params = load_yaml(cfg["plant_file"])
         plant = make_plant(cfg["plant_model"], plant_params, cfg["orbit"], cfg["initial"])
-        self.stepper = Stepper(plant, self.period_ns * 1e-9, float(cfg["duration_s"]))
+        faults = ActuatorFaults(parse_actuator_faults(cfg.get("actuator_faults", [])))
+        self.stepper = Stepper(plant, self.period_ns * 1e-9, float(cfg["duration_s"]), faults)
         env = cfg["environment"]
         self.epoch_jd = sun.parse_epoch(str(env["epoch_utc"]))
         self.shadow_radius_m = float(env["shadow_earth_radius_m"])
@@ -145,8 +147,8 @@ class SimNode:
         m.in_eclipse = sun.in_cylindrical_shadow(truth.position_eci, sun_eci, self.shadow_radius_m)
         m.particle_count = int(truth.membrane_positions_body.shape[0])
         m.membrane_positions_body = _doubles(truth.membrane_positions_body.ravel())
-        _vec(m.mtq_dipole_applied, self.stepper.applied.mtq_dipole_body)
-        m.loop_currents_applied = _doubles(self.stepper.applied.loop_currents)
+        _vec(m.mtq_dipole_applied, self.stepper.produced.mtq_dipole_body)
+        m.loop_currents_applied = _doubles(self.stepper.produced.loop_currents)
         m.rejected_commands = self.stepper.counters.rejected_commands
         m.energy_j = float(truth.energy_j)
         self.endpoints.pubs["/truth/state"].publish(m)

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from sim_node.actuator_faults import ActuatorFaults
 from sim_node.plant_interface import ActuatorInput, FloatArray, Plant, PlantTruth
 
 # Beyond any real actuator: the physical limits are the ACS's business, these only catch garbage.
@@ -28,7 +29,9 @@ class StepCounters:
 
 
 class Stepper:
-    def __init__(self, plant: Plant, period_s: float, duration_s: float) -> None:
+    def __init__(
+        self, plant: Plant, period_s: float, duration_s: float, faults: ActuatorFaults | None = None
+    ) -> None:
         if period_s <= 0 or duration_s <= 0:
             raise ValueError("period_s and duration_s must be > 0")
         self.plant = plant
@@ -36,7 +39,9 @@ class Stepper:
         self.step_count = round(duration_s / period_s)  # steps to integrate; states 0..step_count
         self.step = 0
         self.counters = StepCounters()
-        self.applied = ActuatorInput(np.zeros(3), np.zeros(plant.loop_count))
+        self.applied = ActuatorInput(np.zeros(3), np.zeros(plant.loop_count))  # last valid command
+        self.faults = faults or ActuatorFaults([])
+        self.produced = self.applied  # what the actuators really produced over the last step
 
     @property
     def finished(self) -> bool:
@@ -82,5 +87,7 @@ class Stepper:
             self.counters.missed_steps.append(self.step)
 
     def advance(self) -> None:
-        self.plant.advance(self.period_s, self.applied)
+        dipole = self.faults.apply(self.time_of(self.step), self.applied.mtq_dipole_body)
+        self.produced = ActuatorInput(dipole, self.applied.loop_currents)
+        self.plant.advance(self.period_s, self.produced)
         self.step += 1

@@ -1,21 +1,94 @@
-# acs_node parameters. The controllers and the estimator are STAND-INS until issue 4
-# (multiplicative EKF, modal estimate, thesis §5.2/§5.3 laws).
+# acs_node parameters: modes and FDIR, actuator limits, the attitude estimator (docs/estimator.md)
+# and the control laws (docs/control.md). The controllers' linear membrane model is computed at start-up
+# from the plant parameter file (sim_node/params/membrane.yaml, or the run's params/plant.yaml).
 acs_node:
   ros__parameters:
     loop_count: 4
     limits:
       mtq_dipole_am2: 1000.0      # per axis (issue 4 default: realistic MTQ)
       loop_current_a: 5.0
-    safe:
-      bdot_gain: 2.0e9            # A m^2 per (T/s); stand-in B-dot damping
-    pointing:
-      kp: 0.05                    # stand-in spin-axis law: N m along the target error
-      kd: 1.0                     # N m s on the transverse rate (nutation damping)
-      convergence_deg: 0.1
     open_loop:                    # constant actuator command instead of the control laws (thesis open-loop
       enabled: false              # cases, Table 4-5 and the 5.2 feed-forward); limits still apply
       mtq_dipole_am2: [0.0, 0.0, 0.0]
       loop_current_a: 0.0         # the same current in every loop, A
+    magnetometer_compensation:    # subtract the spacecraft's own fields (known from the commands) before the
+                                  # estimator uses a magnetometer sample; a ground calibration of the
+                                  # sensor/MTQ geometry (same numbers as sensors_node's interference model)
+      enabled: true
+      magnetometer_position_body_m: [1.4, -1.4, 0.9]
+      mtq_position_body_m: [-1.0, 1.0, -0.5]
+      loop_coefficients_t_per_a: [[-9.6005e-09, -5.1453e-08, -4.6526e-08], [1.0403e-08, -1.0403e-08, -2.2042e-08], [5.1453e-08, 9.6005e-09, -4.6526e-08], [-5.0071e-08, 5.0071e-08, 1.9226e-07]]  # T per A of each loop at the magnetometer
     fdir:
       max_rate_radps: 0.5         # body rate magnitude beyond which the ACS goes to SAFE
       sensor_timeout_s: 5.0       # no gyro sample for this long -> SAFE
+      star_tracker_timeout_s: 1200.0  # no valid star-tracker solution this long -> SAFE (longer than
+                                  # the 600 s outage the filter must ride through, and than the
+                                  # ~1050 s per orbit the zenith tracker is Sun-blinded at i = 0)
+      mtq_residual_am2: 50.0      # MTQ telemetry vs command: absolute tolerance, A m^2 ...
+      mtq_residual_fraction: 0.1  # ... plus this fraction of |command|
+      mtq_residual_samples: 5     # consecutive samples beyond tolerance -> actuator fault
+    estimator:
+      gyro_arw_rad_rts: 2.13e-05             # rad/s^0.5 sigma_v: 0.07 deg/sqrt(hr) ARW [SN] (2.036e-5) plus the
+                                             # 0.004 deg/s quantisation at 10 Hz, q^2 dt/12 [SN]: rss 2.13e-5
+      gyro_rrw_rad_s15: 3.0e-08              # rad/s^1.5 sigma_u [tuned]: the 3.2e-10 RRW [SN, CJ] is far below
+                                             # the 0.1 deg/hr flicker floor [SN]; 3e-8 covers it (bias NEES runs)
+      initial_bias_radps: [0.0, 0.0, 0.0]    # rad/s bias estimate at (re)initialisation [choice]
+      initial_bias_sigma_radps: 2.0e-04      # rad/s 1-sigma prior [choice]: 10 deg/hr turn-on [AN] plus the
+                                             # 1 mrad triad misalignment x 0.1 rad/s spin (1e-4, seen as bias)
+      initial_attitude_sigma_floor_rad: 1.0e-04  # rad lower bound on the initial attitude 1-sigma (the first
+                                             # star-tracker quaternion's claimed sigma is used above it) [choice]
+      star_tracker_sigma_scale: 1.0          # multiplier on the tracker's claimed sigma (smear included) [SN]
+      magnetometer_sigma_t: 1.0e-06          # T 1-sigma per axis [tuned]: 1e-7 noise + 2.9e-8 quantisation [SN]
+                                             # white, plus ~6e-8 T of 0.1 % scale / 2 mrad misalignment of a
+                                             # 3e-5 T field [SN] correlated over ~10 s: white-equivalent at 10 Hz
+                                             # 6e-8 sqrt(2 x 10 s / 0.1 s) = 8.5e-7; rss rounded up
+      use_magnetometer: true                 # bool: apply magnetometer updates
+      magnetometer_backup_only: true         # bool: no magnetometer updates while the star tracker is active
+                                             # (its unmodelled 2 mrad misalignment / 0.1 % scale errors are
+                                             # correlated over the spin; they would bias the roll estimate)
+      star_tracker_timeout_s: 2.0            # s without an accepted star-tracker update = tracker inactive
+      mag_bias_calibration: true             # bool: learn the body-frame magnetometer bias in flight
+      mag_bias_time_constant_s: 300.0        # s low-pass window [choice: >> the 63 s spin period]
+      mag_bias_max_attitude_sigma_rad: 1.0e-03   # rad: learn only while the attitude 1-sigma is below this
+      gate_nis_star_tracker: 30.0            # NIS gate, 3 dof [choice: chi2(3) 0.99999 quantile = 25.9]
+      gate_nis_magnetometer: 30.0            # NIS gate, 3 dof [choice: as above]
+      nis_window_star_tracker: 40            # accepted updates in the windowed NIS (10 s at 4 Hz) [choice]
+      nis_window_magnetometer: 100           # accepted updates (10 s at 10 Hz) [choice]
+      nis_window_probability: 0.99999        # chi2(N dof) quantile the windowed NIS sum is tested against
+      nis_max_rejections: 8                  # consecutive gated-out updates of one sensor that declare divergence
+      reset_keeps_bias: true                 # bool: keep the bias estimate across a reset (covariance re-set)
+      history_s: 1.0                         # s of input history kept for late measurements [>= the 0.25 s
+                                             # star-tracker latency + one 0.1 s step, SN]
+      nis_log_length: 100000                 # entries kept in nis_log (telemetry / tests)
+      field_dipole_moment_a_m2: 7.72e+22     # A m^2 |m_E| [TH]
+      field_sign: thesis                     # thesis: +z_in (matches the plant) | physical: -z_in [TH]
+      orbit_mu_m3ps2: 3.98199e+14            # m^3/s^2 G M_E = 6.67e-11 x 5.97e24 [TH; as sim_node standin]
+      orbit_step_s: 5.0                      # s maximum RK4 step of the two-body propagation [choice]
+      orbit_max_age_s: 3600.0                # s a fix is propagated at most this long [choice]
+    control:
+      n_modes: 10                 # retained unconstrained modes (thesis analyses use 10)
+      current_mode: common        # common: inputs [m_bx, m_by, m_bz, I]; per_loop: [m_b, I_1..I_4]
+      limits:                     # values: acs_node limits above (one place); how to saturate:
+        strategy: resolve         # resolve (fix saturated inputs, re-solve) | scale
+        rcond: 1.0e-6             # relative singular-value cut-off of the pseudo-inverse
+      maneuver:                   # §9.2 pseudo-inverse PID; null = Table 5-1 gains
+        gain_scale: 1.0
+        kp: null
+        kd: null
+        ki: null
+      nominal:                    # §9.1 feed-forward + pseudo-inverse PID toward nadir
+        gain_scale: 1.0
+        kp: null
+        kd: null
+        ki: null
+        feedforward: true
+        feedback: true
+      safe:
+        law: rate                 # rate (nutation damping + spin hold) | bdot (spin-compensated B-dot)
+        nutation_gain_per_s: 0.05
+        spin_gain_per_s: 2.0e-3
+        bdot_gain: 2.0e8
+      estimator:
+        camera_indices: null      # null = the 40 outer-edge grid nodes (membrane_layout.edge_indices)
+        attitude_weight_m: 10.0
+        rate_filter_s: 2.0

@@ -37,12 +37,13 @@ from sensors_node.models.gyro import GyroModel
 from sensors_node.models.latency import LatencyQueue
 from sensors_node.models.magnetometer import MagnetometerModel
 from sensors_node.models.membrane_camera import MembraneCameraModel
+from sensors_node.models.mtq_telemetry import MtqTelemetryModel
 from sensors_node.models.star_tracker import StarTrackerModel
 from sensors_node.models.sun_sensor import SunSensorModel
 from sensors_node.types import Measurement, TruthSample
 
 # Order fixes each sensor's generator index (the first five as in the stand-in).
-SENSORS = ("gyro", "star_tracker", "magnetometer", "gps", "membrane_camera", "sun_sensor")
+SENSORS = ("gyro", "star_tracker", "magnetometer", "gps", "membrane_camera", "sun_sensor", "mtq_telemetry")
 MODEL_CLASSES: dict[str, type[SensorModel]] = {
     "gyro": GyroModel,
     "star_tracker": StarTrackerModel,
@@ -50,6 +51,7 @@ MODEL_CLASSES: dict[str, type[SensorModel]] = {
     "gps": GpsModel,
     "membrane_camera": MembraneCameraModel,
     "sun_sensor": SunSensorModel,
+    "mtq_telemetry": MtqTelemetryModel,
 }
 _TIMELINE_KEYS = ("t", "sensor", "fault", "duration_s")
 

@@ -31,8 +31,10 @@ sensors_node:
                                            # example is 1 s
       noise_std_rad: 8.7266e-05            # rad = 18 arcsec 1-sigma cross-boresight (sensor x, y) [FF]
       noise_about_boresight_rad: 5.9147e-04  # rad = 122 arcsec 1-sigma about the boresight [FF]
-      boresight_body: [0.0, 0.0, 1.0]      # unit vector, body [choice]: along the spin axis, out of the
-                                           # membrane plane; least smear (roll only) at 0.1 rad/s spin
+      boresight_body: [0.0, 0.0, -1.0]     # unit vector, body [choice]: along the spin axis (least smear:
+                                           # roll only at 0.1 rad/s), on the hub face AWAY from the
+                                           # reflecting side: +z points to nadir in NOMINAL, so a +z
+                                           # tracker would stare at the Earth (inside its Earth cone)
       misalignment_rad: [5.0e-05, -5.0e-05, 1.0e-04]  # rad residual mounting error after calibration
                                            # [choice: ~10, 10, 20 arcsec]
       rate_limit_radps: 0.17453292519943295  # rad/s = 10 deg/s capture-rate limit [S2E]
@@ -98,7 +100,7 @@ sensors_node:
       latency_s: 0.5                       # s [choice: image processing time]
       noise_std_m: 0.001                   # m 1-sigma per axis [choice: 0.1 px centroid at ~1 mrad/px and
                                            # 7.5-10 m range]
-      particle_indices: [0, 10, 110, 120]  # the four membrane corners (order in docs/plant.md)
+      particle_indices: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 21, 22, 32, 33, 43, 44, 54, 55, 65, 66, 76, 77, 87, 88, 98, 99, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119, 120]  # the 40 outer-edge grid nodes (membrane_layout.edge_indices), what the modal estimate uses (eq. 5-26)
       bias_m: [0.0005, -0.0005, 0.001]     # m constant calibration offset [choice]
       scale_factor_ppm: [100.0, -100.0, 100.0]   # ppm focal-length (range) error [choice]
       misalignment_rad: [1.0e-04, -1.0e-04, 1.0e-04]  # rad camera mounting [choice: 1 mm at 10 m]
@@ -115,6 +117,12 @@ sensors_node:
                                            # mean albedo]
       scale_factor_ppm: [10000.0, -10000.0, 0.0]  # ppm [choice: 1 % cell-gain mismatch]
       quantization: 4.8828125e-04          # per unit-vector component = 2^-11 (12-bit ADC on +-1) [choice]
+    mtq_telemetry:                         # MTQ driver current sense, as dipole (sensors_node/models/mtq_telemetry.py)
+      rate_hz: 10.0                        # Hz [choice]: housekeeping at the control rate
+      latency_s: 0.0                       # s [choice]: read with the command cycle
+      noise_std_am2: 1.0                   # A m^2 1-sigma [choice]: 0.1 % of the 1000 A m^2 range (current-sense ADC)
+      quantization_am2: 0.5                # A m^2 [choice]: 12-bit ADC over +-1000 A m^2
+      range_am2: 12000.0                   # A m^2 [choice]: covers the thesis's unlimited case (1.29e4 peak)
     faults: []                             # fault timeline: [{t: s, sensor: name, fault: off | stuck |
                                            # bias_step | spike | noise_scale, duration_s: s, value: [..],
                                            # factor: k}] (docs/sensors.md)

@@ -28,6 +28,8 @@ from sim_node.plant.forces import (
     reference_orbit,
     state_size,
 )
+from sim_node.plant.formulation import apply_formulation
+from sim_node.plant.formulation import time_step_s as formulation_time_step_s
 from sim_node.plant.geometry import PlantGeometry, build_geometry
 from sim_node.plant.integrators import STATUS_OK, evaluate_rhs, rk4_advance
 from sim_node.plant.parameters import (
@@ -136,9 +138,12 @@ class MembranePlant:
         initial_cm_velocity_offset_eci: Sequence[float] | None = None,
     ) -> None:
         self.params = params
-        self.geometry: PlantGeometry = build_geometry(params)
+        # the thesis geometry, then the selected formulation's version of it (formulation.py)
+        self.thesis_geometry: PlantGeometry = build_geometry(params)
+        self.geometry: PlantGeometry = apply_formulation(self.thesis_geometry, params)
+        self.formulation: str = params.integrator.formulation
         self._model = build_kernel_model(params, self.geometry)
-        self._dt = params.integrator.time_step_s
+        self._dt = formulation_time_step_s(params)
         self._check = params.integrator.finite_check_interval_steps
         init = params.initial
         self.equilibrium: SpinningEquilibrium = solve_spinning_equilibrium(

@@ -112,8 +112,11 @@ class InitialStateParams:
 @dataclass(frozen=True)
 class IntegratorParams:
     method: str  # "rk4"
-    time_step_s: float
+    formulation: str  # "reference" (thesis, dt = time_step_s) | "scaled_inplane" (see formulation.py)
+    time_step_s: float  # reference step (Table 4-1)
     finite_check_interval_steps: int
+    scaled_inplane_stiffness_divisor: float  # s: in-plane axial stiffnesses k / s (scaled_inplane only)
+    scaled_inplane_time_step_s: float  # RK4 step used by the scaled_inplane formulation
 
 
 @dataclass(frozen=True)
@@ -144,6 +147,7 @@ _CHOICES = {
     "field.dipole_sign": ("thesis", "physical"),
     "initial.base_attitude": ("orbit_plane", "lvlh"),
     "integrator.method": ("rk4",),
+    "integrator.formulation": ("reference", "scaled_inplane"),
 }
 
 _POSITIVE = (
@@ -166,6 +170,7 @@ _POSITIVE = (
     "field.vacuum_permeability",
     "integrator.time_step_s",
     "integrator.finite_check_interval_steps",
+    "integrator.scaled_inplane_time_step_s",
     "equilibrium.tolerance_m",
     "equilibrium.max_iterations",
 )
@@ -191,6 +196,8 @@ def _validate(params: PlantParameters) -> None:
         raise ParameterError(
             f"membrane.poisson_ratio: must be in [0, 0.5), got {params.membrane.poisson_ratio}"
         )
+    if params.integrator.scaled_inplane_stiffness_divisor < 1.0:
+        raise ParameterError("integrator.scaled_inplane_stiffness_divisor: must be >= 1")
     if params.membrane.damping_ratio < 0:
         raise ParameterError("membrane.damping_ratio: must be >= 0")
     if params.membrane.buckling_coefficient_g < 0:

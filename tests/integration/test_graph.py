@@ -246,3 +246,30 @@ def test_sil_cmd_without_a_graph(ros_domain: int) -> None:
         cwd=ROOT,
     )
     assert p.returncode == 2 and "no running graph answered" in p.stderr
+
+
+def test_injected_faults_go_safe_with_the_reason_and_ground_recovers(tmp_path: Path, ros_domain: int) -> None:
+    scenario = tmp_path / "faults.yaml"
+    scenario.write_text(
+        "name: faults\nduration_s: 420.0\nplant_model: standin\n"
+        "orbit: {inclination_deg: 0.0, phase_deg: 90.0}\ninitial: {base_attitude: lvlh, tilt_deg: 0.0}\n"
+        "actuator_faults: [{t: 100.0, actuator: mtq, axis: y, kind: stuck, value_am2: -400.0,"
+        " duration_s: 50.0}]\n"
+        "acs: {fdir: {star_tracker_timeout_s: 20.0}}\n"
+        "sensors: {faults: [{t: 250.0, sensor: star_tracker, fault: 'off', duration_s: 60.0}]}\n"
+        "ground: {timeline: [{t: 0.0, mode: NOMINAL}, {t: 200.0, mode: NOMINAL},"
+        " {t: 400.0, mode: NOMINAL}]}\n"
+    )
+    rc, output, s = sil_run(tmp_path / "run", ros_domain, scenario=scenario)
+    assert rc == 0, output
+    modes = [
+        (e["t"], e["mode"], e["reason"])
+        for e in map(json.loads, (tmp_path / "run" / "ground_telemetry.jsonl").read_text().splitlines())
+        if e["event"] == "mode"
+    ]
+    assert [m for _, m, _ in modes] == ["NOMINAL", "SAFE", "NOMINAL", "SAFE", "NOMINAL"]
+    assert modes[1][2].startswith("FDIR: actuator fault: MTQ y axis") and 100.0 <= modes[1][0] <= 101.0
+    assert modes[2][2] == "ground command 2" and modes[2][0] == 200.0
+    assert modes[3][2].startswith("FDIR: star tracker lost") and 269.0 <= modes[3][0] <= 272.0
+    assert modes[4][2] == "ground command 3" and modes[4][0] == 400.0
+    assert s["final_mode"] == "NOMINAL" and s["fdir_events"] == 2

@@ -67,7 +67,13 @@ def test_acs_replay_identity_and_diff(recorded: Path, tmp_path: Path) -> None:
     report = tmp_path / "diff.json"
     changed = subprocess.run(
         sil_command(
-            "replay", str(recorded), "--acs", "--set", "acs.safe.bdot_gain=1.0e9", "--json", str(report)
+            "replay",
+            str(recorded),
+            "--acs",
+            "--set",
+            "acs.control.safe.nutation_gain_per_s=0.5",
+            "--json",
+            str(report),
         ),
         capture_output=True,
         text=True,
@@ -81,7 +87,7 @@ def test_acs_replay_identity_and_diff(recorded: Path, tmp_path: Path) -> None:
     cmd = next(
         d for d in diff["differences"] if d["topic"] == "/acs/actuator_cmd" and d["field"] == "mtq_dipole"
     )
-    assert cmd["first_step"] == 1  # B-dot acts from the second magnetometer sample on
+    assert cmd["first_step"] <= 5  # the SAFE law acts from the first magnetometer samples on
     assert cmd["max_abs"] > 0
 
 
@@ -101,7 +107,7 @@ def test_bad_bags_and_arguments(recorded: Path, tmp_path: Path, ros_domain: int)
         ([str(recorded), "--rate", "0"], "--rate must be"),
         ([str(recorded), "--rate", "nan"], "--rate must be"),
         ([str(recorded), "--topics", "/nope"], "not in the bag: /nope"),
-        ([str(recorded), "--acs", "--set", "acs.pointing.kpp=1"], "unknown key 'acs.pointing.kpp'"),
+        ([str(recorded), "--acs", "--set", "acs.control.safe.kpp=1"], "unknown key 'acs.control.safe.kpp'"),
         ([str(recorded), "--acs", "--set", "sensors.gyro.rate_hz=1"], "only acs.* keys"),
     ]
     for args, fragment in cases:

@@ -32,6 +32,7 @@ def test_same_seed_identical(params: dict) -> None:
         "gps",
         "membrane_camera",
         "sun_sensor",
+        "mtq_telemetry",
     }
 
 
@@ -42,6 +43,7 @@ def test_different_seed_differs(params: dict) -> None:
         ("magnetometer", "field"),
         ("membrane_camera", "displacement"),
         ("sun_sensor", "direction"),
+        ("mtq_telemetry", "dipole"),
     ):
         va = [m.value[key] for m in a if m.sensor == sensor]
         vb = [m.value[key] for m in b if m.sensor == sensor]

@@ -47,6 +47,7 @@ def test_star_tracker_invalid_output_has_no_information(params: dict) -> None:
 def test_star_tracker_sun_cone(params: dict, sun_angle_deg: float, eclipse: bool, valid: bool) -> None:
     """Boresight = body z = eci z at identity attitude; the Sun 29° off it is inside the 30° cone.
     In eclipse the Earth hides the Sun, so the Sun cone does not apply."""
+    params["star_tracker"]["boresight_body"] = [0.0, 0.0, 1.0]  # the geometry below is about +z
     a = sun_angle_deg * DEG
     v = _st_valid(params, sun=[0.0, math.sin(a), math.cos(a)], eclipse=eclipse)
     assert v[-1] is valid
@@ -56,6 +57,7 @@ def test_star_tracker_sun_cone(params: dict, sun_angle_deg: float, eclipse: bool
 def test_star_tracker_earth_cone(params: dict, nadir_angle_deg: float, valid: bool) -> None:
     """The Earth's angular radius at 7371 km is asin(6371/7371) = 59.81°: the limb is 10° from the
     boresight when the nadir is 69.81° from it."""
+    params["star_tracker"]["boresight_body"] = [0.0, 0.0, 1.0]  # the geometry below is about +z
     a = nadir_angle_deg * DEG
     r = -R_ORBIT * np.array([math.sin(a), 0.0, math.cos(a)])  # nadir at angle a from eci z
     v = _st_valid(params, r=r, sun=[0.0, 1.0, 0.0])

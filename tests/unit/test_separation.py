@@ -40,7 +40,14 @@ def test_cores_are_ros_free() -> None:
         "membrane_sil_interfaces",
     }
     adapters = {"node.py"}
-    shared_ros = {"rosnode.py", "recorder.py", "runner.py", "cli.py", "replay.py"}  # the ROS-side tools
+    shared_ros = {
+        "rosnode.py",
+        "recorder.py",
+        "runner.py",
+        "cli.py",
+        "replay.py",
+        "command_client.py",
+    }  # the ROS-side tools
     for pkg in ("sim_node", "sensors_node", "acs_node", "ground_node", "membrane_sil"):
         for f in sorted((ROOT / pkg).rglob("*.py")):
             if f.name in adapters or (pkg == "membrane_sil" and f.name in shared_ros):

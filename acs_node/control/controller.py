@@ -1,0 +1,224 @@
+"""Façade: the three ACS control modes on top of the thesis laws (docs/control.md).
+
+    ctl = Controllers(params, membrane_yaml_path)          # params: the `control` fragment dict (or None)
+    est = ctl.estimate(q, rate, r, v, camera_disp, t, target_eci=None)   # None target -> nadir
+    m, I, saturated, diag = ctl.maneuver(q, rate, b_body, r, v, est, target_eci, t)
+    m, I, saturated, diag = ctl.nominal(q, rate, b_body, r, v, est, None, t)
+    m, I, saturated, diag = ctl.safe(q, rate, b_body, r, v, est, None, t)
+
+q: body -> eci (x, y, z, w); rate: body rad/s; b_body: measured field, T, body axes; r, v: eci m, m/s;
+est: `ModalEstimate` (or None: estimated here from attitude only); target_eci: unit spin-axis target.
+Returns mtq_dipole_body[3] (A m²), loop_currents[n_loops] (A), saturated, diagnostics.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from acs_node.control.allocation import ActuatorLimits, clip_to_limits, split_command
+from acs_node.control.config import DEFAULT_MEMBRANE_YAML
+from acs_node.control.feedforward import EarthPointingFeedForward
+from acs_node.control.frames import orbit_elements
+from acs_node.control.membrane_model import MembraneModel
+from acs_node.control.modal_estimate import ModalEstimate, ModalEstimator
+from acs_node.control.pseudo_inverse_pid import PidGains, PseudoInversePID
+from acs_node.control.safe import SafeController, SafeGains
+from membrane_sil import membrane_layout
+
+FloatArray = NDArray[np.float64]
+Command = tuple[FloatArray, FloatArray, bool, dict[str, Any]]
+
+DEFAULTS: dict[str, Any] = {
+    "n_modes": 10,
+    "current_mode": "common",
+    "limits": {"mtq_dipole_am2": 1000.0, "loop_current_a": 5.0, "strategy": "resolve", "rcond": 1.0e-6},
+    "maneuver": {"gain_scale": 1.0, "kp": None, "kd": None, "ki": None},
+    "nominal": {"gain_scale": 1.0, "kp": None, "kd": None, "ki": None, "feedforward": True, "feedback": True},
+    "safe": {"law": "rate", "nutation_gain_per_s": 0.05, "spin_gain_per_s": 2.0e-3, "bdot_gain": 2.0e8},
+    "estimator": {"camera_indices": None, "attitude_weight_m": 10.0, "rate_filter_s": 2.0},
+}
+
+
+def _merge(base: dict[str, Any], over: dict[str, Any] | None) -> dict[str, Any]:
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in base.items()}
+    for k, v in (over or {}).items():
+        if k not in out:
+            raise ValueError(f"unknown control parameter {k!r}")
+        if isinstance(out[k], dict):
+            if not isinstance(v, dict):
+                raise ValueError(f"control parameter {k!r} must be a mapping")
+            for kk in v:
+                if kk not in out[k]:
+                    raise ValueError(f"unknown control parameter {k}.{kk}")
+            out[k].update(v)
+        else:
+            out[k] = v
+    return out
+
+
+def limits_from(cfg: dict[str, Any]) -> ActuatorLimits:
+    return ActuatorLimits(
+        mtq_dipole_am2=None if cfg["mtq_dipole_am2"] is None else float(cfg["mtq_dipole_am2"]),
+        loop_current_a=None if cfg["loop_current_a"] is None else float(cfg["loop_current_a"]),
+        strategy=str(cfg["strategy"]),
+        rcond=float(cfg["rcond"]),
+    )
+
+
+def _gains(cfg: dict[str, Any], n: int) -> PidGains:
+    g = PidGains.thesis(n)
+    for name in ("kp", "kd", "ki"):
+        if cfg.get(name) is not None:
+            setattr(g, name, np.asarray(cfg[name], dtype=float).reshape(n))
+    s = float(cfg.get("gain_scale", 1.0))
+    g.kp, g.kd, g.ki = g.kp * s, g.kd * s, g.ki * s
+    return g
+
+
+class Controllers:
+    def __init__(
+        self, params: dict[str, Any] | None = None, membrane_yaml_path: str | Path | None = None
+    ) -> None:
+        self.cfg = _merge(DEFAULTS, params)
+        self.model = MembraneModel.from_yaml(membrane_yaml_path or DEFAULT_MEMBRANE_YAML)
+        n = int(self.cfg["n_modes"])
+        self.limits = limits_from(self.cfg["limits"])
+        self.n_loops = len(self.model.loops)
+        mode = str(self.cfg["current_mode"])
+        self.pid = {
+            "maneuver": PseudoInversePID(self.model, _gains(self.cfg["maneuver"], n), mode),
+            "nominal": PseudoInversePID(self.model, _gains(self.cfg["nominal"], n), mode),
+        }
+        self.ff = EarthPointingFeedForward(self.model)
+        self.safe_ctl = SafeController(
+            self.model.inertia_transverse,
+            self.model.inertia_spin,
+            self.model.spin_rate,
+            SafeGains(**self.cfg["safe"]),
+        )
+        est = self.cfg["estimator"]
+        idx = est["camera_indices"]
+        self.camera_indices = (
+            membrane_layout.edge_indices() if idx is None else np.asarray(idx, dtype=np.int64)
+        )
+        self.estimator = ModalEstimator(
+            self.model, n, self.camera_indices, float(est["attitude_weight_m"]), float(est["rate_filter_s"])
+        )
+        self._last_mode: str | None = None
+
+    # ------------------------------------------------------------------ helpers
+    def _enter(self, mode: str) -> None:
+        if mode != self._last_mode:
+            for pid in self.pid.values():
+                pid.reset()
+            self.safe_ctl.reset()
+            self._last_mode = mode
+
+    @staticmethod
+    def nadir(r_eci: ArrayLike) -> FloatArray:
+        r = np.asarray(r_eci, dtype=float)
+        return -r / np.linalg.norm(r)
+
+    def estimate(
+        self,
+        q_body_eci: ArrayLike,
+        rate_body: ArrayLike,
+        r_eci: ArrayLike,
+        v_eci: ArrayLike,
+        camera_displacement_body: ArrayLike | None,
+        time_s: float,
+        target_eci: ArrayLike | None = None,
+    ) -> ModalEstimate:
+        """Modal estimate relative to `target_eci` (None: nadir, rotating at the orbit rate)."""
+        if target_eci is None:
+            n_o, _, h = orbit_elements(r_eci, v_eci)
+            return self.estimator.estimate(
+                q_body_eci, rate_body, self.nadir(r_eci), camera_displacement_body, time_s, n_o * h
+            )
+        return self.estimator.estimate(q_body_eci, rate_body, target_eci, camera_displacement_body, time_s)
+
+    def _finish(self, u: FloatArray, sat: bool, diag: dict[str, Any]) -> Command:
+        m, cur = split_command(u, self.n_loops)
+        return m, cur, sat, diag
+
+    # ------------------------------------------------------------------ modes
+    def safe(
+        self,
+        q_body_eci: ArrayLike,
+        rate_body: ArrayLike,
+        b_body: ArrayLike,
+        r_eci: ArrayLike,
+        v_eci: ArrayLike,
+        modal: ModalEstimate | None,
+        target_eci: ArrayLike | None,
+        time_s: float,
+    ) -> Command:
+        self._enter("safe")
+        m, sat, diag = self.safe_ctl.command(rate_body, b_body, time_s, self.limits)
+        return m, np.zeros(self.n_loops), sat, {"mode": "safe", **diag}
+
+    def maneuver(
+        self,
+        q_body_eci: ArrayLike,
+        rate_body: ArrayLike,
+        b_body: ArrayLike,
+        r_eci: ArrayLike,
+        v_eci: ArrayLike,
+        modal: ModalEstimate | None,
+        target_eci: ArrayLike | None,
+        time_s: float,
+    ) -> Command:
+        """§9.2 pseudo-inverse PID toward a fixed spin-axis target (eci; None = orbit normal)."""
+        self._enter("maneuver")
+        if target_eci is None:
+            target_eci = orbit_elements(r_eci, v_eci)[2]
+        est = modal or self.estimate(q_body_eci, rate_body, r_eci, v_eci, None, time_s, target_eci)
+        res, force = self.pid["maneuver"].step(est.z, est.z_dot, b_body, time_s, self.limits)
+        return self._finish(
+            res.u,
+            res.saturated,
+            {
+                "mode": "maneuver",
+                "error_deg": float(np.degrees(est.tilt_rad)),
+                "modal_force": force,
+                "residual": res.residual,
+                "z": est.z,
+            },
+        )
+
+    def nominal(
+        self,
+        q_body_eci: ArrayLike,
+        rate_body: ArrayLike,
+        b_body: ArrayLike,
+        r_eci: ArrayLike,
+        v_eci: ArrayLike,
+        modal: ModalEstimate | None,
+        target_eci: ArrayLike | None,
+        time_s: float,
+    ) -> Command:
+        """§9.1 Earth pointing: feed-forward (5-9)/(5-10) + pseudo-inverse PID on the residual to nadir."""
+        self._enter("nominal")
+        cfg = self.cfg["nominal"]
+        n_in = 4 if self.cfg["current_mode"] == "common" else 3 + self.n_loops
+        off = np.zeros(n_in)
+        ff = self.ff.compute(r_eci, v_eci)
+        if cfg["feedforward"]:
+            off[2], off[3:] = ff.mtq_z_am2, ff.current_a
+        est = modal or self.estimate(q_body_eci, rate_body, r_eci, v_eci, None, time_s, None)
+        diag: dict[str, Any] = {
+            "mode": "nominal",
+            "error_deg": float(np.degrees(est.tilt_rad)),
+            "ff_mtq_z_am2": ff.mtq_z_am2,
+            "ff_current_a": ff.current_a,
+        }
+        if cfg["feedback"]:
+            res, _ = self.pid["nominal"].step(est.z, est.z_dot, b_body, time_s, self.limits, offset=off)
+            u, sat = res.u, res.saturated
+        else:
+            u, sat = clip_to_limits(off, self.limits)
+        return self._finish(u, sat, diag)

@@ -1,0 +1,305 @@
+"""`AttitudeEstimator`: the façade flight_software.py calls every control step (ROS-free).
+
+    est = AttitudeEstimator(params)           # params: the `estimator` mapping (estimator_fragment.yaml)
+    est.gyro(t_ns, rate_body)                 # every gyro sample
+    est.star_tracker(t_ns, q_xyzw, valid, sigma_xyz)
+    est.magnetometer(t_ns, b_body);  est.gps(t_ns, r_eci, v_eci, fix);  est.sun_sensor(t_ns, d, valid)
+    est.valid, est.attitude_eci, est.rate_body, est.gyro_bias, est.covariance, est.last_nis, ...
+
+**Late measurements (latency).** Measurements carry their measurement stamp and arrive up to the sensor
+latency later (star tracker 0.25 s). The façade keeps every input event of the last `history_s` seconds in
+time order, each with the filter state (q̂, b̂, P, time, held rate) from just before it. An event whose
+stamp is older than the newest one is inserted at its place; the filter is restored to the state before
+the event that now follows it and all later events are re-applied (exact retrodiction: the result is the
+same as if every measurement had arrived on time). Order at equal stamps: gyro, measurements, reset.
+A measurement between two gyro samples is reached with the rate of the next gyro sample (the gyro gives
+the mean rate over its interval) or, if it has not arrived yet, the last rate (zero-order hold).
+
+**Initialisation and reset.** The first valid star-tracker quaternion initialises q̂ (P_att from its
+sigma, b̂ and P_bias from the parameters). The `NisMonitor`s (star tracker, magnetometer) trip on a
+windowed-NIS excess or a run of gated-out measurements: the filter is then marked diverged (invalid),
+`reset_count` grows and the next valid star-tracker quaternion re-initialises it (bias kept, covariance
+re-initialised). TRIAD from magnetometer + sun sensor is not implemented (no on-board sun ephemeris yet).
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from acs_node.estimation.divergence import NisMonitor
+from acs_node.estimation.field_model import DipoleFieldModel
+from acs_node.estimation.mag_calibration import MagBiasCalibration
+from acs_node.estimation.mekf import Mekf
+from acs_node.estimation.orbit import OrbitKnowledge
+
+FloatArray = NDArray[np.float64]
+ACS_PARAMS = Path(__file__).resolve().parents[1] / "params" / "acs.yaml"
+_PRIORITY = {"gyro": 0, "star_tracker": 1, "magnetometer": 1, "reset": 2}
+
+
+def default_params() -> dict[str, Any]:
+    """The `estimator` block of acs_node/params/acs.yaml."""
+    import yaml
+
+    with ACS_PARAMS.open() as f:
+        return dict(yaml.safe_load(f)["acs_node"]["ros__parameters"]["estimator"])
+
+
+@dataclass
+class _Snapshot:
+    initialised: bool
+    t_ns: int
+    q: FloatArray
+    b: FloatArray
+    P: FloatArray
+    rate: FloatArray
+
+
+@dataclass
+class _Event:
+    key: tuple[int, int, int]
+    kind: str
+    payload: tuple[Any, ...]
+    before: _Snapshot | None = field(default=None, repr=False)
+
+
+class AttitudeEstimator:
+    def __init__(self, params: dict[str, Any] | None = None) -> None:
+        p = default_params() | dict(params or {})
+        self.params = p
+        self.filter = Mekf(float(p["gyro_arw_rad_rts"]), float(p["gyro_rrw_rad_s15"]))
+        self.field = DipoleFieldModel(float(p["field_dipole_moment_a_m2"]), str(p["field_sign"]))
+        self.orbit = OrbitKnowledge(
+            float(p["orbit_mu_m3ps2"]), float(p["orbit_step_s"]), float(p["orbit_max_age_s"])
+        )
+        self.mag_cal = MagBiasCalibration(
+            float(p["mag_bias_time_constant_s"]),
+            float(p["mag_bias_max_attitude_sigma_rad"]),
+            bool(p["mag_bias_calibration"]),
+        )
+        win_p, rej = float(p["nis_window_probability"]), int(p["nis_max_rejections"])
+        self.monitors = {
+            "star_tracker": NisMonitor(3, int(p["nis_window_star_tracker"]), win_p, rej),
+            "magnetometer": NisMonitor(3, int(p["nis_window_magnetometer"]), win_p, rej),
+        }
+        self.gates = {
+            "star_tracker": float(p["gate_nis_star_tracker"]),
+            "magnetometer": float(p["gate_nis_magnetometer"]),
+        }
+        self.use_magnetometer = bool(p["use_magnetometer"])
+        backup = bool(p["magnetometer_backup_only"])
+        self.mag_backup_ns = round(1e9 * float(p["star_tracker_timeout_s"])) if backup else -1
+        self._last_st_ns: int | None = None
+        self.mag_sigma = float(p["magnetometer_sigma_t"])
+        self.st_scale = float(p["star_tracker_sigma_scale"])
+        self.history_ns = round(1e9 * float(p["history_s"]))
+        self.b0 = np.array(p["initial_bias_radps"], dtype=float)
+        self.sigma_b0 = float(p["initial_bias_sigma_radps"])
+        self.sigma_att0_floor = float(p["initial_attitude_sigma_floor_rad"])
+        # filter-level state (restored on replay)
+        self._initialised = False
+        self._t_ns = 0
+        self._rate = np.zeros(3)
+        # bookkeeping (first application only)
+        self._events: list[_Event] = []
+        self._keys: list[tuple[int, int, int]] = []
+        self._seq = 0
+        self._replaying = False
+        self.last_nis: dict[str, float] = {}
+        self.nis_log: deque[tuple[int, str, float, bool]] = deque(maxlen=int(p["nis_log_length"]))
+        self.reset_count = 0
+        self._pending_reset: int | None = None
+        self.dropped_late = 0
+        self.sun_body: tuple[int, FloatArray] | None = None
+        self._bias_kept: FloatArray | None = None
+
+    # ---- outputs ----------------------------------------------------------------------------------
+    @property
+    def valid(self) -> bool:
+        return self._initialised
+
+    @property
+    def diverged(self) -> bool:
+        """A divergence was detected and the filter waits for the next valid star-tracker quaternion."""
+        return self.reset_count > 0 and not self._initialised
+
+    @property
+    def time_ns(self) -> int:
+        return self._t_ns
+
+    @property
+    def attitude_eci(self) -> FloatArray:
+        """q̂ (x, y, z, w), body -> eci."""
+        return self.filter.q.copy()
+
+    @property
+    def rate_body(self) -> FloatArray:
+        """Bias-corrected rate of the last gyro sample (rad/s, body)."""
+        return self._rate - self.filter.b
+
+    @property
+    def gyro_bias(self) -> FloatArray:
+        return self.filter.b.copy()
+
+    @property
+    def covariance(self) -> FloatArray:
+        """6×6 covariance of [δθ (rad, body), δb (rad/s)]."""
+        return self.filter.P.copy()
+
+    @property
+    def magnetometer_bias(self) -> FloatArray:
+        return self.mag_cal.bias.copy()
+
+    def orbit_position_velocity(self, t_ns: int) -> tuple[FloatArray, FloatArray] | None:
+        return self.orbit.position_velocity(t_ns)
+
+    # ---- inputs -----------------------------------------------------------------------------------
+    def gyro(self, t_ns: int, rate_body: ArrayLike) -> None:
+        w = np.array(rate_body, dtype=float)
+        if w.shape == (3,) and np.all(np.isfinite(w)):
+            self._submit(int(t_ns), "gyro", (w,))
+
+    def star_tracker(self, t_ns: int, q_xyzw: ArrayLike, valid: bool, sigma_xyz: ArrayLike) -> None:
+        if not valid:
+            return
+        q = np.array(q_xyzw, dtype=float)
+        s = self.st_scale * np.array(sigma_xyz, dtype=float)
+        n = float(np.linalg.norm(q)) if q.shape == (4,) else 0.0
+        if not (math.isfinite(n) and n > 0.5 and s.shape == (3,) and np.all(s > 0) and np.all(s < 1.0)):
+            return
+        self._submit(int(t_ns), "star_tracker", (q / n, s))
+
+    def magnetometer(self, t_ns: int, b_body: ArrayLike) -> None:
+        b = np.array(b_body, dtype=float)
+        if not self.use_magnetometer or b.shape != (3,) or not np.all(np.isfinite(b)):
+            return
+        rv = self.orbit.position_velocity(int(t_ns))
+        if rv is None:
+            return
+        b_ref = self.field.field_eci(rv[0])
+        if self.valid:
+            r = b - self.filter.predicted_body(b_ref)
+            att_sigma = math.sqrt(max(0.0, float(np.trace(self.filter.P[0:3, 0:3]))) / 3.0)
+            self.mag_cal.learn(int(t_ns), r, att_sigma)
+        if self._last_st_ns is not None and t_ns - self._last_st_ns <= self.mag_backup_ns:
+            return  # star tracker active: magnetometer only calibrates (see docs/estimator.md)
+        self._submit(int(t_ns), "magnetometer", (b - self.mag_cal.bias, b_ref))
+
+    def gps(self, t_ns: int, r_eci: ArrayLike, v_eci: ArrayLike, fix: bool) -> None:
+        self.orbit.gps(int(t_ns), r_eci, v_eci, bool(fix))
+
+    def sun_sensor(self, t_ns: int, dir_body: ArrayLike, valid: bool) -> None:
+        """Held for a future TRIAD re-initialisation (not used by the filter yet)."""
+        if valid:
+            self.sun_body = (int(t_ns), np.array(dir_body, dtype=float))
+
+    # ---- event buffer -----------------------------------------------------------------------------
+    def _snapshot(self) -> _Snapshot:
+        f = self.filter
+        return _Snapshot(self._initialised, self._t_ns, f.q.copy(), f.b.copy(), f.P.copy(), self._rate.copy())
+
+    def _restore(self, s: _Snapshot) -> None:
+        self._initialised, self._t_ns = s.initialised, s.t_ns
+        self.filter.restore((s.q, s.b, s.P))
+        self._rate = s.rate.copy()
+
+    def _submit(self, t_ns: int, kind: str, payload: tuple[Any, ...]) -> None:
+        self._seq += 1
+        ev = _Event((t_ns, _PRIORITY[kind], self._seq), kind, payload)
+        pos = bisect.bisect_right(self._keys, ev.key)
+        if pos < len(self._events):
+            first = self._events[pos].before
+            assert first is not None
+            if first.t_ns > t_ns and first.initialised:
+                self.dropped_late += 1  # older than the history
+                return
+            self._restore(first)
+        ev.before = self._snapshot()
+        self._events.insert(pos, ev)
+        self._keys.insert(pos, ev.key)
+        self._apply(pos, new=True)
+        for i in range(pos + 1, len(self._events)):
+            self._events[i].before = self._snapshot()
+            self._apply(i, new=False)
+        if self._pending_reset is not None:
+            t_reset, self._pending_reset = self._pending_reset, None
+            self._submit(t_reset, "reset", ())
+            return
+        self._prune()
+
+    def _prune(self) -> None:
+        newest = self._keys[-1][0]
+        n = bisect.bisect_left(self._keys, (newest - self.history_ns, -1, -1))
+        if n > 0:
+            del self._events[:n]
+            del self._keys[:n]
+
+    def _next_rate(self, i: int) -> FloatArray:
+        for ev in self._events[i + 1 :]:
+            if ev.kind == "gyro":
+                return ev.payload[0]
+        return self._rate
+
+    def _advance_to(self, t_ns: int, rate: FloatArray) -> None:
+        if t_ns > self._t_ns:
+            self.filter.propagate(rate, 1e-9 * (t_ns - self._t_ns))
+            self._t_ns = t_ns
+
+    def _apply(self, i: int, new: bool) -> None:
+        ev = self._events[i]
+        t = ev.key[0]
+        if ev.kind == "gyro":
+            if self._initialised:
+                self._advance_to(t, ev.payload[0])
+            self._t_ns = max(self._t_ns, t)
+            self._rate = ev.payload[0]
+            return
+        if ev.kind == "reset":
+            self._initialised = False
+            return
+        if ev.kind == "star_tracker" and not self._initialised:
+            self._initialise(t, ev.payload[0], ev.payload[1], new)
+            return
+        if not self._initialised:
+            return
+        self._advance_to(t, self._next_rate(i))
+        if ev.kind == "star_tracker":
+            nis, ok = self.filter.update_attitude(ev.payload[0], ev.payload[1], self.gates["star_tracker"])
+        else:
+            nis, ok = self.filter.update_vector(
+                ev.payload[0], ev.payload[1], self.mag_sigma, self.gates["magnetometer"]
+            )
+        if new:
+            self._record(t, ev.kind, nis, ok)
+
+    def _initialise(self, t_ns: int, q: FloatArray, sigma: FloatArray, new: bool) -> None:
+        s = np.maximum(sigma, self.sigma_att0_floor)
+        P = np.diag(np.concatenate([s**2, np.full(3, self.sigma_b0**2)]))
+        b = self.b0 if self._bias_kept is None else self._bias_kept
+        self.filter.initialise(q, b, P)
+        self._initialised = True
+        self._t_ns = t_ns
+        if new:
+            for m in self.monitors.values():
+                m.clear()
+
+    def _record(self, t_ns: int, kind: str, nis: float, ok: bool) -> None:
+        if kind == "star_tracker" and ok:
+            self._last_st_ns = t_ns if self._last_st_ns is None else max(t_ns, self._last_st_ns)
+        self.last_nis[kind] = nis
+        self.nis_log.append((t_ns, kind, nis, ok))
+        if self.monitors[kind].add(nis, ok) and self._pending_reset is None:
+            self.reset_count += 1
+            self._bias_kept = self.filter.b.copy() if bool(self.params["reset_keeps_bias"]) else None
+            for m in self.monitors.values():
+                m.clear()
+            self._pending_reset = t_ns
+            self._last_st_ns = None

@@ -1,0 +1,87 @@
+"""Orbit knowledge from GPS fixes: hold the last fix and propagate two-body motion from it (RK4).
+
+    r'' = -mu r / |r|^3,   mu = G M_E = 6.67e-11 * 5.97e24 = 3.98199e14 m^3/s^2 (thesis; ~3.982e14)
+
+`position_velocity(t_ns)` integrates from the last fix epoch to t with fixed RK4 steps of at most
+`step_s` (forward or backward in time). Queries moving forward from the previous query continue from
+the cached state, so the 0.1 s control-step queries cost one short RK4 step each. No fix yet, or the
+last fix older than `max_age_s`, makes the knowledge invalid (position_velocity returns None).
+A fix is not filtered (the 10 m GPS noise is far below what the dipole field model can resolve).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+def _accel(r: FloatArray, mu: float) -> FloatArray:
+    n2 = float(r @ r)
+    return -mu / (n2 * math.sqrt(n2)) * r
+
+
+def rk4_two_body(
+    r: FloatArray, v: FloatArray, dt: float, mu: float, step_s: float
+) -> tuple[FloatArray, FloatArray]:
+    """Propagate (r, v) by dt (s, either sign) with RK4 steps of at most step_s."""
+    if dt == 0.0:
+        return r.copy(), v.copy()
+    n = max(1, math.ceil(abs(dt) / step_s))
+    h = dt / n
+    for _ in range(n):
+        a1 = _accel(r, mu)
+        r2, v2 = r + 0.5 * h * v, v + 0.5 * h * a1
+        a2 = _accel(r2, mu)
+        r3, v3 = r + 0.5 * h * v2, v + 0.5 * h * a2
+        a3 = _accel(r3, mu)
+        r4, v4 = r + h * v3, v + h * a3
+        a4 = _accel(r4, mu)
+        r = r + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        v = v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    return r, v
+
+
+class OrbitKnowledge:
+    def __init__(self, mu: float = 3.98199e14, step_s: float = 5.0, max_age_s: float = 86400.0) -> None:
+        self.mu = float(mu)
+        self.step_s = float(step_s)
+        self.max_age_ns = round(1e9 * float(max_age_s))
+        self._fix: tuple[int, FloatArray, FloatArray] | None = None
+        self._cache: tuple[int, FloatArray, FloatArray] | None = None
+
+    @property
+    def valid(self) -> bool:
+        return self._fix is not None
+
+    @property
+    def last_fix_ns(self) -> int | None:
+        return None if self._fix is None else self._fix[0]
+
+    def gps(self, t_ns: int, r_eci: ArrayLike, v_eci: ArrayLike, fix: bool) -> None:
+        """Take a fix (ignored when fix is False or not finite, or older than the held one)."""
+        if not fix:
+            return
+        r = np.array(r_eci, dtype=float)
+        v = np.array(v_eci, dtype=float)
+        if r.shape != (3,) or v.shape != (3,) or not (np.all(np.isfinite(r)) and np.all(np.isfinite(v))):
+            return
+        if float(r @ r) <= 0.0 or (self._fix is not None and t_ns < self._fix[0]):
+            return
+        self._fix = (int(t_ns), r, v)
+        self._cache = self._fix
+
+    def position_velocity(self, t_ns: int) -> tuple[FloatArray, FloatArray] | None:
+        """(r, v) in eci at t, or None without valid knowledge."""
+        if self._fix is None or abs(t_ns - self._fix[0]) > self.max_age_ns:
+            return None
+        t0, r0, v0 = self._fix
+        c = self._cache
+        if c is not None and t0 <= c[0] <= t_ns:
+            t0, r0, v0 = c
+        r, v = rk4_two_body(r0, v0, 1e-9 * (t_ns - t0), self.mu, self.step_s)
+        self._cache = (int(t_ns), r, v)
+        return r, v

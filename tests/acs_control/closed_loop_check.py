@@ -1,0 +1,176 @@
+"""Closed-loop checks of acs_node.control with the nonlinear plant and TRUTH feedback (test-only).
+
+    .venv/bin/python -m tests.acs_control.closed_loop_check maneuver --duration 3600 [--unlimited]
+    .venv/bin/python -m tests.acs_control.closed_loop_check nominal --duration 1500
+
+Attitude, rate, field, orbit and the camera displacements come from the plant's truth (ideal sensors,
+as in the thesis). Prints error vs time, final error and the max corner displacement.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from acs_node.control.controller import Controllers
+from membrane_sil import membrane_layout
+from membrane_sil import quaternion as Q
+from sim_node.plant.membrane_plant import MembranePlant
+from sim_node.plant_interface import ActuatorInput
+
+
+@dataclass
+class RunResult:
+    times: list[float] = field(default_factory=list)
+    error_deg: list[float] = field(default_factory=list)
+    corner_max_m: float = 0.0
+    mtq_max: float = 0.0
+    current_max: float = 0.0
+    saturated_fraction: float = 0.0
+    wall_s: float = 0.0
+
+
+def run(
+    mode: str,
+    duration_s: float,
+    control_dt_s: float = 0.5,
+    unlimited: bool = False,
+    log_every_s: float = 100.0,
+    params: dict[str, Any] | None = None,
+    verbose: bool = True,
+) -> RunResult:
+    cfg: dict[str, Any] = dict(params or {})
+    if unlimited:
+        cfg["limits"] = {"mtq_dipole_am2": None, "loop_current_a": None}
+    ctl = Controllers(cfg)
+    if mode == "maneuver":
+        plant = MembranePlant.from_yaml()  # defaults: i = 99.5 deg, orbit-plane start, 10 deg tilt
+    else:
+        plant = MembranePlant.from_yaml(
+            overrides={"orbit.inclination_deg": 0.0, "initial.base_attitude": "lvlh"}, initial_tilt_deg=0.0
+        )
+    design = membrane_layout.design_positions()
+    corners = membrane_layout.corner_indices()
+    out = RunResult()
+    n_sat = n_steps = 0
+    t0 = time.time()
+    next_log = 0.0
+    while plant.time_s < duration_s - 1e-9:
+        tr = plant.truth()
+        b_body = tr.magnetic_field_body
+        disp = tr.membrane_positions_body[ctl.camera_indices] - design[ctl.camera_indices]
+        if mode == "nominal":
+            err = float(
+                np.degrees(
+                    np.arccos(
+                        np.clip(-tr.spin_axis_eci @ tr.position_eci / np.linalg.norm(tr.position_eci), -1, 1)
+                    )
+                )
+            )
+            est = ctl.estimate(
+                tr.hub_attitude_eci,
+                tr.hub_angular_velocity_body,
+                tr.position_eci,
+                tr.velocity_eci,
+                disp,
+                tr.time_s,
+                None,
+            )
+            m, cur, sat, _ = ctl.nominal(
+                tr.hub_attitude_eci,
+                tr.hub_angular_velocity_body,
+                b_body,
+                tr.position_eci,
+                tr.velocity_eci,
+                est,
+                None,
+                tr.time_s,
+            )
+        else:
+            h = np.cross(tr.position_eci, tr.velocity_eci)
+            h /= np.linalg.norm(h)
+            est = ctl.estimate(
+                tr.hub_attitude_eci,
+                tr.hub_angular_velocity_body,
+                tr.position_eci,
+                tr.velocity_eci,
+                disp,
+                tr.time_s,
+                h,
+            )
+            err = float(np.degrees(np.arccos(np.clip(tr.spin_axis_eci @ h, -1, 1))))
+            m, cur, sat, _ = ctl.maneuver(
+                tr.hub_attitude_eci,
+                tr.hub_angular_velocity_body,
+                b_body,
+                tr.position_eci,
+                tr.velocity_eci,
+                est,
+                h,
+                tr.time_s,
+            )
+        corner = float(
+            np.max(np.abs(tr.membrane_positions_body[corners, 2] - plant.membrane_reference_body[corners, 2]))
+        )
+        out.corner_max_m = max(out.corner_max_m, corner)
+        out.mtq_max = max(out.mtq_max, float(np.max(np.abs(m))))
+        out.current_max = max(out.current_max, float(np.max(np.abs(cur))))
+        n_sat += int(sat)
+        n_steps += 1
+        if tr.time_s >= next_log - 1e-9:
+            out.times.append(tr.time_s)
+            out.error_deg.append(err)
+            if verbose:
+                print(
+                    f"t={tr.time_s:7.1f}s err={err:8.4f}deg corner={corner:.4f}m m={np.round(m, 1)} "
+                    f"I={cur[0]:+.3f}A sat={sat} wall={time.time() - t0:.0f}s",
+                    flush=True,
+                )
+            next_log += log_every_s
+        plant.advance(control_dt_s, ActuatorInput(mtq_dipole_body=m, loop_currents=cur))
+    tr = plant.truth()
+    if mode == "nominal":
+        err = float(
+            np.degrees(
+                np.arccos(
+                    np.clip(-tr.spin_axis_eci @ tr.position_eci / np.linalg.norm(tr.position_eci), -1, 1)
+                )
+            )
+        )
+    else:
+        h = np.cross(tr.position_eci, tr.velocity_eci)
+        err = float(np.degrees(np.arccos(np.clip(tr.spin_axis_eci @ h / np.linalg.norm(h), -1, 1))))
+    out.times.append(tr.time_s)
+    out.error_deg.append(err)
+    out.saturated_fraction = n_sat / max(n_steps, 1)
+    out.wall_s = time.time() - t0
+    if verbose:
+        print(
+            f"FINAL t={tr.time_s:.1f}s err={err:.4f}deg max_err={max(out.error_deg):.4f} "
+            f"corner_max={out.corner_max_m:.4f}m mtq_max={out.mtq_max:.1f} I_max={out.current_max:.3f} "
+            f"sat_frac={out.saturated_fraction:.2f} wall={out.wall_s:.0f}s",
+            flush=True,
+        )
+    _ = Q
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("mode", choices=["maneuver", "nominal"])
+    ap.add_argument("--duration", type=float, default=3600.0)
+    ap.add_argument("--dt", type=float, default=0.5)
+    ap.add_argument("--unlimited", action="store_true")
+    ap.add_argument("--log-every", type=float, default=100.0)
+    a = ap.parse_args(argv)
+    run(a.mode, a.duration, a.dt, a.unlimited, a.log_every)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,119 @@
+"""The fast `scaled_inplane` formulation against the thesis reference (RK4 at 5e-4 s).
+
+The gravity-only tilted spin is compared point by point; the Earth-pointing feed-forward (EM-driven
+membrane deflection of ~0.2 m) and the chaotic Case 3 (Table 4-5) on maxima, envelopes and
+spectra. Tolerances: docs/plant.md §10. The long versions are `slow` (MEMBRANE_SIL_SLOW=1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sim_node.plant.membrane_plant import MembranePlant
+from sim_node.plant.validation import dominant_frequencies_hz, feed_forward, simulate
+
+
+def _pair(duration_s: float, **kw: object) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    return simulate("reference", duration_s, **kw), simulate("scaled_inplane", duration_s, **kw)  # type: ignore[arg-type]
+
+
+def test_formulation_selects_scaled_constants_and_step() -> None:
+    ref = MembranePlant.from_yaml(overrides={"integrator.formulation": "reference"})
+    fast = MembranePlant.from_yaml(overrides={"integrator.formulation": "scaled_inplane"})
+    s = fast.params.integrator.scaled_inplane_stiffness_divisor
+    assert ref.time_step_s == pytest.approx(5e-4)
+    assert fast.time_step_s == pytest.approx(fast.params.integrator.scaled_inplane_time_step_s)
+    g0, g1 = ref.geometry, fast.geometry
+    np.testing.assert_allclose(g1.element_stiffness_n_m * s, g0.element_stiffness_n_m)
+    np.testing.assert_allclose(g1.wire_stiffness_n_m * s, g0.wire_stiffness_n_m)
+    # the buckling LOAD k l_cr is kept; dampers follow (3-12) with the scaled k (same zeta)
+    np.testing.assert_allclose(
+        g1.element_stiffness_n_m * g1.element_buckling_length_m,
+        g0.element_stiffness_n_m * g0.element_buckling_length_m,
+    )
+    np.testing.assert_allclose(g1.element_damping_n_s_m * np.sqrt(s), g0.element_damping_n_s_m)
+    np.testing.assert_array_equal(g1.particle_mass_kg, g0.particle_mass_kg)
+    np.testing.assert_array_equal(g1.joint_stiffness_n_m_rad, g0.joint_stiffness_n_m_rad)
+    # equilibrium: same slack set, shape within 1e-4 m, same spin state
+    e0, e1 = ref.equilibrium.positions_body, fast.equilibrium.positions_body
+    assert np.max(np.abs(e1 - e0)) < 1e-4
+    np.testing.assert_array_equal(
+        ref.truth().hub_angular_velocity_body, fast.truth().hub_angular_velocity_body
+    )
+
+
+def test_gravity_only_tilt_point_by_point_short() -> None:
+    ref, fast = _pair(20.0)
+    assert np.max(np.abs(fast["alpha"][:, :2] - ref["alpha"][:, :2])) < 1e-5  # deg
+    assert np.max(np.abs(fast["dalpha3"] - ref["dalpha3"])) < 1e-5
+    scale = np.max(np.abs(ref["corner"]))
+    assert np.max(np.abs(fast["corner"] - ref["corner"])) < 1e-3 * scale + 1e-9
+
+
+def test_earth_pointing_maxima_short() -> None:
+    ff = feed_forward(0.0)
+    kw = dict(
+        inclination_deg=0.0,
+        tilt_deg=0.0,
+        base_attitude="lvlh",
+        mtq=(0.0, 0.0, ff["m_bz"]),
+        current_a=ff["current"],
+    )
+    ref, fast = _pair(40.0, **kw)
+    # NOT point-by-point at the reference's own floor: the 2.2 A current drives ~0.17 m of membrane
+    # deflection whose stretching the softer in-plane stiffness resolves differently (measured:
+    # 0.0126 deg and 47 mm worst difference; RK4 at 2.5e-4 vs 5e-4 differ by 0.0015 deg, 1 mm).
+    assert np.max(np.abs(fast["tilt"] - ref["tilt"])) < 0.02  # deg, of a 0.16 deg motion
+    cr, cf = np.max(np.abs(ref["corner"])), np.max(np.abs(fast["corner"]))
+    assert abs(cf - cr) < 0.1 * cr
+
+
+def test_case3_short_em_agreement() -> None:
+    ref, fast = _pair(40.0, current_a=1.0)
+    # chaotic case: worst tilt difference measured 0.036 deg at 60 s, 0.057 deg at 200 s
+    assert np.max(np.abs(fast["tilt"] - ref["tilt"])) < 0.1
+    cr, cf = np.max(np.abs(ref["corner"])), np.max(np.abs(fast["corner"]))
+    assert abs(cf - cr) < 0.05 * cr
+
+
+@pytest.mark.slow
+def test_gravity_only_tilt_point_by_point_300s() -> None:
+    ref, fast = _pair(300.0)
+    assert np.max(np.abs(fast["alpha"][:, :2] - ref["alpha"][:, :2])) < 1e-4
+    assert np.max(np.abs(fast["dalpha3"] - ref["dalpha3"])) < 1e-4
+    assert np.max(np.abs(fast["corner"] - ref["corner"])) < 1e-3 * np.max(np.abs(ref["corner"]))
+
+
+@pytest.mark.slow
+def test_earth_pointing_maxima_600s() -> None:
+    ff = feed_forward(0.0)
+    kw = dict(
+        inclination_deg=0.0,
+        tilt_deg=0.0,
+        base_attitude="lvlh",
+        mtq=(0.0, 0.0, ff["m_bz"]),
+        current_a=ff["current"],
+    )
+    ref, fast = _pair(600.0, **kw)
+    tr, tf = np.max(ref["tilt"]), np.max(fast["tilt"])
+    assert abs(tf - tr) < 0.15 * tr  # maxima (V26), not point by point: see the short test
+    cr, cf = np.max(np.abs(ref["corner"])), np.max(np.abs(fast["corner"]))
+    assert abs(cf - cr) < 0.15 * cr
+
+
+@pytest.mark.slow
+def test_case3_envelopes_spectra_maxima_600s() -> None:
+    """Chaotic case: the two runs diverge at the cm level (RK4 2.5e-4 vs 5e-4 do too), so compare
+    the corner maximum, the 100 s-window envelope, the tilt history and the spectral peak."""
+    ref, fast = _pair(600.0, current_a=1.0)
+    cr, cf = np.max(np.abs(ref["corner"])), np.max(np.abs(fast["corner"]))
+    assert abs(cf - cr) < 0.15 * cr
+    win = 200  # 100 s at 0.5 s sampling
+    env_r = np.abs(ref["corner"][1:]).reshape(-1, win).max(axis=1)
+    env_f = np.abs(fast["corner"][1:]).reshape(-1, win).max(axis=1)
+    assert np.max(np.abs(env_f - env_r)) < 0.2 * cr
+    assert np.max(np.abs(fast["tilt"] - ref["tilt"])) < 0.5  # deg, of a ~10 deg tilt
+    fr = dominant_frequencies_hz(ref["t"], ref["corner"], 1)[0]
+    ff_ = dominant_frequencies_hz(fast["t"], fast["corner"], 1)[0]
+    assert abs(fr - ff_) <= 2.0 / 600.0  # within two frequency bins
