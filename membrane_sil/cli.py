@@ -176,6 +176,12 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return int(validate(list(args.rest)))
 
 
+def _cmd_campaign(args: argparse.Namespace) -> int:
+    from membrane_sil.campaign import main as campaign
+
+    return campaign(list(args.rest))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sil", description="membrane_sil software-in-the-loop runner")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -236,6 +242,9 @@ def build_parser() -> argparse.ArgumentParser:
     val = sub.add_parser("validate", help="the plant against the thesis's validation targets (V1-V40)")
     val.add_argument("rest", nargs=argparse.REMAINDER, help="[--cases V1,V2,...] [--json FILE] [--quick]")
     val.set_defaults(func=_cmd_validate)
+    camp = sub.add_parser("campaign", help="Monte Carlo: N seeded, dispersed runs in parallel, one table")
+    camp.add_argument("rest", nargs=argparse.REMAINDER, help="SCENARIO --seeds N [--jobs J] [--out DIR] ...")
+    camp.set_defaults(func=_cmd_campaign)
     report = sub.add_parser("report", help="plots and report.html of a finished run directory")
     report.add_argument("run_dir", help="directory written by `sil run --out`")
     report.set_defaults(func=_cmd_report)

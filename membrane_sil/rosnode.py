@@ -80,7 +80,12 @@ def init(argv: list[str] | None = None) -> tuple[StopFlag, list[str]]:
     """rclpy.init with our own signal handling; returns the flag and the non-ROS arguments."""
     args = list(sys.argv if argv is None else argv)
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
-    return StopFlag().install(), rclpy.utilities.remove_ros_args(args)
+    from membrane_sil import early_signals
+
+    flag = StopFlag().install()
+    if early_signals.received:  # a signal came while the process was still importing
+        flag.stop, flag.signal = True, early_signals.received[0]
+    return flag, rclpy.utilities.remove_ros_args(args)
 
 
 def make_executor(context: Any = None) -> Any:

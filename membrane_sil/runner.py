@@ -25,12 +25,7 @@ from membrane_sil.ros_env import die_with_parent, ensure_localhost_discovery, gr
 from membrane_sil.scenario import Scenario
 from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
 
-NODE_MODULES = {
-    SIM: "sim_node.node",
-    SENSORS: "sensors_node.node",
-    ACS: "acs_node.node",
-    GROUND: "ground_node.node",
-}
+NODE_MODULES = {SIM: "sim_node", SENSORS: "sensors_node", ACS: "acs_node", GROUND: "ground_node"}  # python -m
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
 STOP_GRACE_S = 10.0
 

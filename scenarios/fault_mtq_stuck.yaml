@@ -17,3 +17,6 @@ ground:
   timeline:
     - {t: 0.0, mode: NOMINAL}
     - {t: 1000.0, mode: NOMINAL}
+sensors:
+  gps:
+    power_on_s: -60.0         # steady operations: the receiver has tracked since before t = 0 (fix at t = 0)

@@ -12,6 +12,8 @@ initial:
 metrics:
   convergence_threshold_deg: 0.5
 sensors:
+  gps:
+    power_on_s: -60.0         # steady operations: the receiver has tracked since before t = 0 (fix at t = 0)
   faults:
     - {t: 1000.0, sensor: star_tracker, fault: "off", duration_s: 600.0}
 ground:

@@ -15,3 +15,6 @@ acs:
     enabled: true
     mtq_dipole_am2: [0.0, 0.0, 488.2]
     loop_current_a: 2.19
+sensors:
+  gps:
+    power_on_s: -60.0         # steady operations: the receiver has tracked since before t = 0 (fix at t = 0)

@@ -70,10 +70,13 @@ def _launch(node: str, files: dict[str, Path], domain: int) -> subprocess.Popen[
 
 
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
-def test_every_node_exits_zero_on_signal(tmp_path: Path, ros_domain: int, signum: int) -> None:
+@pytest.mark.parametrize("after_s", [0.2, 3.0])  # while still importing; up and spinning
+def test_every_node_exits_zero_on_signal(
+    tmp_path: Path, ros_domain: int, signum: int, after_s: float
+) -> None:
     files = _write_params(tmp_path, list(NODE_MODULES))
     procs = {n: _launch(n, files, ros_domain) for n in NODE_MODULES}
-    time.sleep(3.0)  # up and spinning (sim_node waiting for the graph, the others matched)
+    time.sleep(after_s)
     for p in procs.values():
         assert p.poll() is None
         p.send_signal(signum)

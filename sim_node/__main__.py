@@ -1,0 +1,9 @@
+"""`python -m sim_node`: the node process (signals are caught from the first instruction on)."""
+
+from membrane_sil import early_signals
+
+early_signals.install()
+
+from sim_node.node import main  # noqa: E402  (after the handlers)
+
+raise SystemExit(main())
