@@ -35,8 +35,8 @@ class GroundNode:
         self.endpoints = rosnode.Endpoints(node, ["/ground/mode_cmd"])
         self.acks: dict[int, list[Any]] = {}
         rosnode.subscribe(node, "/acs/mode_ack", self._on_ack)
-        rosnode.subscribe(node, "/acs/status", self._on_status)
-        rosnode.subscribe(node, "/acs/actuator_cmd", self._on_actuator_cmd)
+        rosnode.subscribe(node, "/acs/status", self._on_status, rosnode.TELEMETRY_QOS)
+        rosnode.subscribe(node, "/acs/actuator_cmd", self._on_actuator_cmd, rosnode.TELEMETRY_QOS)
         self.last_actuator_cmd: Any = None
         self.telemetry_period_s = float(cfg.get("telemetry_period_s", 10.0))
         self.next_telemetry_s = 0.0

@@ -89,12 +89,13 @@ def init(argv: list[str] | None = None) -> tuple[StopFlag, list[str]]:
 
 
 def make_executor(context: Any = None) -> Any:
-    """The executor every node uses: rclpy's EventsExecutor (C++ dispatch; it halved the recorder's CPU
-    time against SingleThreadedExecutor in one 60 s run here). MEMBRANE_SIL_EXECUTOR=single selects
-    the SingleThreadedExecutor."""
+    """The executor every node uses: SingleThreadedExecutor (toolchain.md §4). rclpy's experimental
+    EventsExecutor (MEMBRANE_SIL_EXECUTOR=events) halved the recorder's CPU in a 60 s run, but a 4000 s
+    run with it stalled at t = 3020 s (a subscriber stopped taking samples, its KEEP_ALL writer then
+    blocked the loop), so it is not the default."""
     import os
 
-    if os.environ.get("MEMBRANE_SIL_EXECUTOR", "events") == "events":
+    if os.environ.get("MEMBRANE_SIL_EXECUTOR", "single") == "events":
         from rclpy.experimental import EventsExecutor
 
         return EventsExecutor(context=context)
@@ -156,9 +157,18 @@ class Endpoints:
         return extra
 
 
-def subscribe(node: Node, name: str, callback: Callable[[Any], None]) -> Any:
+# Telemetry consumers (ground) must never back-pressure the control loop: best effort, bounded.
+TELEMETRY_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=100,
+    reliability=ReliabilityPolicy.BEST_EFFORT,
+    durability=DurabilityPolicy.VOLATILE,
+)
+
+
+def subscribe(node: Node, name: str, callback: Callable[[Any], None], qos: QoSProfile | None = None) -> Any:
     topic = BY_NAME[name]
-    return node.create_subscription(msg_class(topic.msgtype), name, callback, qos_for(topic))
+    return node.create_subscription(msg_class(topic.msgtype), name, callback, qos or qos_for(topic))
 
 
 def ready_publisher(node: Node) -> Any:
