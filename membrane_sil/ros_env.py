@@ -11,6 +11,7 @@ import os
 import sys
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 DISCOVERY_RANGE = "LOCALHOST"
 FASTDDS_PROFILE = Path(__file__).resolve().parent / "fastdds_profile.xml"
@@ -55,3 +56,22 @@ def graph_environment(domain_id: int, base: Mapping[str, str] | None = None) -> 
     for var in _PROFILE_VARS:
         env[var] = str(FASTDDS_PROFILE)
     return env
+
+
+class _RotatingDomains:
+    """domain_coordinator selector that starts at a per-process pseudo-random domain and moves on,
+    so a domain released a moment ago (its processes may still be leaving) is not handed out again
+    at once. domain_coordinator still guarantees no two live reservations share a domain."""
+
+    _next = (os.getpid() * 7919 + int.from_bytes(os.urandom(2), "little")) % 100
+
+    def __call__(self) -> int:
+        _RotatingDomains._next = (_RotatingDomains._next + 1) % 100
+        return _RotatingDomains._next + 1
+
+
+def reserve_domain() -> Any:
+    """Context manager: a ROS domain (1..100) reserved machine-wide for as long as it is held."""
+    from domain_coordinator import domain_id
+
+    return domain_id(_RotatingDomains())

@@ -78,9 +78,9 @@ def allocated_domain(domain_id: int | None) -> Iterator[int]:
     if domain_id is not None:
         yield domain_id
         return
-    from domain_coordinator import domain_id as reserve
+    from membrane_sil.ros_env import reserve_domain
 
-    with reserve() as did:
+    with reserve_domain() as did:
         yield int(did)
 
 
