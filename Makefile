@@ -30,6 +30,7 @@ integration: setup
 	$(BIN)/python -m pytest -m ros -q $(PYTEST_ARGS)
 
 test: setup lint
+	-$(BIN)/fastdds shm clean >/dev/null 2>&1  # stale segments of killed runs only (safe while others run)
 	$(BIN)/python -m pytest -q -n 2 $(PYTEST_ARGS)
 
 # Re-resolve requirements.txt into the full pinned set (needs the package registry).

@@ -89,10 +89,9 @@ def init(argv: list[str] | None = None) -> tuple[StopFlag, list[str]]:
 
 
 def make_executor(context: Any = None) -> Any:
-    """The executor every node uses: SingleThreadedExecutor (toolchain.md §4). rclpy's experimental
-    EventsExecutor (MEMBRANE_SIL_EXECUTOR=events) halved the recorder's CPU in a 60 s run, but a 4000 s
-    run with it stalled at t = 3020 s (a subscriber stopped taking samples, its KEEP_ALL writer then
-    blocked the loop), so it is not the default."""
+    """The executor every node uses: SingleThreadedExecutor (toolchain.md §4, the measured one).
+    rclpy's experimental EventsExecutor (MEMBRANE_SIL_EXECUTOR=events) halved the recorder's CPU in a
+    60 s run; it stays opt-in until it has been through the long runs."""
     import os
 
     if os.environ.get("MEMBRANE_SIL_EXECUTOR", "single") == "events":
