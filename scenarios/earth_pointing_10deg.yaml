@@ -5,6 +5,8 @@ description: NOMINAL Earth pointing over one orbit at i = 10 deg, LVLH start.
 duration_s: 6301.0
 seed: 1
 orbit:
+  phase_deg: 90.0           # start at local dawn/dusk: the zenith star tracker (body -z) sees the Sun near
+                            # local noon (30 deg cone) and could not make its first fix at phase 0 (docs/sensors.md)
   inclination_deg: 10.0
 initial:
   base_attitude: lvlh

@@ -6,6 +6,8 @@ description: NOMINAL Earth pointing over one orbit at i = 0 deg, LVLH start.
 duration_s: 6301.0          # one orbit at 1000 km (n_o = 9.971e-4 rad/s)
 seed: 1
 orbit:
+  phase_deg: 90.0           # start at local dawn/dusk: the zenith star tracker (body -z) sees the Sun near
+                            # local noon (30 deg cone) and could not make its first fix at phase 0 (docs/sensors.md)
   inclination_deg: 0.0
 initial:
   base_attitude: lvlh

@@ -5,6 +5,8 @@ description: NOMINAL at i = 0 deg with the star tracker off from t = 1000 s to 1
 duration_s: 2400.0
 seed: 1
 orbit:
+  phase_deg: 90.0           # start at local dawn/dusk: the zenith star tracker (body -z) sees the Sun near
+                            # local noon (30 deg cone) and could not make its first fix at phase 0 (docs/sensors.md)
   inclination_deg: 0.0
 initial:
   base_attitude: lvlh
