@@ -69,14 +69,29 @@ def _launch(node: str, files: dict[str, Path], domain: int) -> subprocess.Popen[
     return p
 
 
+def _catches(pid: int, signum: int) -> bool:
+    """The process has its own handler for `signum` (SigCgt in /proc/PID/status)."""
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("SigCgt:"):
+            return bool(int(line.split()[1], 16) & (1 << (signum - 1)))
+    return False
+
+
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
-@pytest.mark.parametrize("after_s", [0.2, 3.0])  # while still importing; up and spinning
-def test_every_node_exits_zero_on_signal(
-    tmp_path: Path, ros_domain: int, signum: int, after_s: float
-) -> None:
+@pytest.mark.parametrize("phase", ["importing", "spinning"])
+def test_every_node_exits_zero_on_signal(tmp_path: Path, ros_domain: int, signum: int, phase: str) -> None:
     files = _write_params(tmp_path, list(NODE_MODULES))
     procs = {n: _launch(n, files, ros_domain) for n in NODE_MODULES}
-    time.sleep(after_s)
+    if phase == "importing":  # as soon as the early handlers are in, i.e. while rclpy etc. still load
+        # (before that instant the interpreter itself is starting: no process can catch a signal then)
+        deadline = time.monotonic() + 30.0
+        # (SIGTERM: Python catches SIGINT itself from the start, only our handler catches SIGTERM)
+        while (
+            not all(_catches(p.pid, signal.SIGTERM) for p in procs.values()) and time.monotonic() < deadline
+        ):
+            time.sleep(0.005)
+    else:
+        time.sleep(3.0)  # up and spinning (sim_node waiting for the graph, the others matched)
     for p in procs.values():
         assert p.poll() is None
         p.send_signal(signum)
