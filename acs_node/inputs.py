@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from acs_node.flight_software import SensorFrame
-from membrane_sil.commands import ModeRequest
+from membrane_sil.commands import ModeRequest, request_from_message
 
 GPS_FIX = 1  # GpsSolution.FIX
 
@@ -29,17 +29,7 @@ def _v(m: Any) -> np.ndarray:
 
 
 def mode_request(msg: Any) -> ModeRequest:
-    d = msg.target_direction
-    return ModeRequest(
-        command_id=int(msg.command_id),
-        mode=int(msg.mode),
-        target_frame=int(msg.target_frame),
-        target_direction=(float(d.x), float(d.y), float(d.z)),
-        target_latitude_deg=float(msg.target_latitude_deg),
-        target_longitude_deg=float(msg.target_longitude_deg),
-        target_altitude_m=float(msg.target_altitude_m),
-        execute_at_s=float(msg.execute_at_s),
-    )
+    return request_from_message(msg)
 
 
 def _append(frame: SensorFrame, topic: str, m: Any) -> None:

@@ -10,7 +10,7 @@ from typing import Any
 
 from ground_node.timeline import parse_timeline
 from membrane_sil import rosnode
-from membrane_sil.commands import MODE_NAMES, ModeRequest, validate
+from membrane_sil.commands import MODE_NAMES, ModeRequest, request_from_message, validate
 from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, SEND_COMMAND_SERVICE
 
 
@@ -66,17 +66,7 @@ class GroundNode:
         """`sil cmd`: validate, send, and return the id the ACS will acknowledge."""
         from membrane_sil_interfaces.msg import ModeCommand
 
-        d = request.target_direction
-        req = ModeRequest(
-            command_id=self.next_command_id,
-            mode=int(request.mode),
-            target_frame=int(request.target_frame),
-            target_direction=(float(d.x), float(d.y), float(d.z)),
-            target_latitude_deg=float(request.target_latitude_deg),
-            target_longitude_deg=float(request.target_longitude_deg),
-            target_altitude_m=float(request.target_altitude_m),
-            execute_at_s=float(request.execute_at_s),
-        )
+        req = request_from_message(request, command_id=self.next_command_id)
         reason = validate(req)
         response.command_id = req.command_id
         if reason:

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 SAFE, NOMINAL, MANEUVER = 0, 1, 2
 MODE_NAMES = {SAFE: "SAFE", NOMINAL: "NOMINAL", MANEUVER: "MANEUVER"}
@@ -68,3 +69,19 @@ def validate(req: ModeRequest) -> str:
             return f"target altitude {req.target_altitude_m} m outside [-500, 9000] m"
         return ""
     return f"MANEUVER needs a target frame (eci, orbit, lvlh, ground_point); got {req.target_frame}"
+
+
+def request_from_message(msg: Any, command_id: int | None = None) -> ModeRequest:
+    """A ModeRequest from anything with ModeCommand's fields (the message, the SendModeCommand
+    request, or a message read back from a bag); `command_id` overrides the message's."""
+    d = msg.target_direction
+    return ModeRequest(
+        command_id=int(msg.command_id if command_id is None else command_id),
+        mode=int(msg.mode),
+        target_frame=int(msg.target_frame),
+        target_direction=(float(d.x), float(d.y), float(d.z)),
+        target_latitude_deg=float(msg.target_latitude_deg),
+        target_longitude_deg=float(msg.target_longitude_deg),
+        target_altitude_m=float(msg.target_altitude_m),
+        execute_at_s=float(msg.execute_at_s),
+    )

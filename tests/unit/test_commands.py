@@ -68,3 +68,23 @@ def test_timeline_parsing() -> None:
 def test_bad_timeline_entries(entry: dict, fragment: str) -> None:
     with pytest.raises(TimelineError, match=fragment.replace("[", r"\[").replace("]", r"\]")):
         parse_timeline([entry])
+
+
+def test_request_from_message_roundtrip() -> None:
+    from types import SimpleNamespace
+
+    from membrane_sil.commands import TARGET_GROUND_POINT, request_from_message
+
+    msg = SimpleNamespace(
+        command_id=7,
+        mode=MANEUVER,
+        target_frame=TARGET_GROUND_POINT,
+        target_direction=SimpleNamespace(x=0.0, y=0.6, z=0.8),
+        target_latitude_deg=35.2,
+        target_longitude_deg=137.0,
+        target_altitude_m=50.0,
+        execute_at_s=12.5,
+    )
+    req = request_from_message(msg)
+    assert req == ModeRequest(7, MANEUVER, TARGET_GROUND_POINT, (0.0, 0.6, 0.8), 35.2, 137.0, 50.0, 12.5)
+    assert request_from_message(msg, command_id=3).command_id == 3
