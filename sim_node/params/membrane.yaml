@@ -82,15 +82,19 @@ initial:
 
 integrator:
   method: rk4                   # 4th-order Runge-Kutta (Table 4-1)
-  formulation: reference        # FORMULATION (docs/plant.md sec. 10): "reference" = the thesis model,
-                                # RK4 at time_step_s; "scaled_inplane" = in-plane axial stiffness of
-                                # membrane and wire divided by s, buckling LOAD k l_cr kept, dampers
-                                # by (3-12) on the scaled k (zeta kept), RK4 at
-                                # scaled_inplane_time_step_s (~5x faster)
+  formulation: scaled_inplane   # FORMULATION (docs/plant.md sec. 10): "scaled_inplane" (default) = in-plane
+                                # axial stiffness of membrane and wire divided by s, buckling LOAD k l_cr
+                                # kept, dampers by (3-12) on the scaled k (zeta kept), RK4 at
+                                # scaled_inplane_time_step_s (5x the thesis step); agreement with the
+                                # reference on the validation cases: tests/plant/test_plant_formulation.py.
+                                # "reference" = the thesis model, RK4 at time_step_s (--set
+                                # plant.integrator.formulation=reference)
   time_step_s: 5.0e-4           # 5.00e-4 s (Table 4-1); explicit stability limit ~9.6e-4 s
   finite_check_interval_steps: 200  # non-finite state check period inside the compiled loop
-  scaled_inplane_stiffness_divisor: 36.0  # s; in-plane frequencies / sqrt(s) = / 6, strains x 36 (~6e-6)
-  scaled_inplane_time_step_s: 3.0e-3      # 52 % of the scaled explicit limit (same margin as 5e-4 s)
+  scaled_inplane_stiffness_divisor: 25.0  # s; in-plane frequencies / sqrt(s) = / 5, strains x 25 (~4e-6);
+                                          # 25 rather than 36: on Case 3 its 300 s statistics fall inside
+                                          # the reference's own ensemble spread, s = 36's do not (docs/plant.md)
+  scaled_inplane_time_step_s: 2.5e-3      # = 5e-4 sqrt(s): omega_max dt = 1.51, the thesis step's margin
 
 equilibrium:
   tolerance_m: 1.0e-12          # Newton-Raphson |delta r|_max (epsilon unspecified in the thesis)

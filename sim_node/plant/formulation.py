@@ -19,14 +19,16 @@ What the scaling changes and keeps (force-strain curve of one element, F(δ) wit
   c itself, i.e. zeta -> 0.1, matched the reference corner maximum worse in a 200 s Case 3 run:
   0.307 m against 0.3665 m, vs 0.3664 m for the zeta-preserving rule);
 * wire bending joints, masses, hub, gravity, Lorentz force and the field are untouched;
-* consequence: every in-plane elastic frequency drops by sqrt(s) (3 019 -> 503 rad/s for the
-  stiffest one at s = 36), which moves the explicit RK4 limit from 9.6e-4 to ~5.8e-3 s, while the
-  out-of-plane (tension-stiffened, T/l) and attitude dynamics, 0.05-10 rad/s, are unchanged to
-  the order of the strain (< 1e-5 relative) while the deflection stays small.
-* NOT kept: when EM loads drive large out-of-plane deflection (tens of cm), the second-order
-  in-plane stretching it needs is resisted s times more softly; the Earth-pointing feed-forward
-  run then differs from the reference beyond its integration floor (docs/plant.md §10). This is
-  why `reference` stays the default.
+* consequence: every in-plane elastic frequency drops by sqrt(s) (3 019 -> 604 rad/s for the
+  stiffest one at s = 25), which moves the explicit RK4 limit from 9.6e-4 to ~4.8e-3 s (the step is
+  5e-4 sqrt(s) = 2.5e-3 s, the thesis's margin), while the out-of-plane (tension-stiffened, T/l) and
+  attitude dynamics, 0.05-10 rad/s, are unchanged to the order of the strain while the deflection
+  stays small.
+* NOT kept exactly: when EM loads drive large out-of-plane deflection (tens of cm), the second-order
+  in-plane stretching it needs is resisted s times more softly. Those cases are chaotic; on their
+  statistics the default (s = 25) lies inside the reference's own ensemble for Case 3 and is ~9 %
+  more deflected / tilted on average in the Earth-pointing feed-forward case (docs/plant.md sec. 10,
+  tests/plant/test_plant_formulation.py). `scaled_inplane` is the default; `reference` is the thesis.
 """
 
 from __future__ import annotations

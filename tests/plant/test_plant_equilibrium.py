@@ -11,7 +11,13 @@ from membrane_sil import quaternion as quat
 from sim_node.plant.membrane_plant import MembranePlant
 
 # isolated-physics switches: no gravity, no field, no damping
-QUIET = {"physics.gravity": False, "field.model": "off", "physics.structural_damping": False}
+# the thesis model itself (pre-strain ~1e-7): the reference formulation, not the default scaled one
+QUIET = {
+    "physics.gravity": False,
+    "field.model": "off",
+    "physics.structural_damping": False,
+    "integrator.formulation": "reference",
+}
 
 
 @pytest.fixture(scope="module")
