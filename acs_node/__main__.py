@@ -4,6 +4,7 @@ from membrane_sil import early_signals
 
 early_signals.install()
 
-from acs_node.node import main  # noqa: E402  (after the handlers)
+from acs_node.node import main  # noqa: E402
+from membrane_sil.profiling import run_main  # noqa: E402  (after the handlers)
 
-raise SystemExit(main())
+raise SystemExit(run_main("acs_node", main))

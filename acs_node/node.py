@@ -134,7 +134,9 @@ def main(argv: list[str] | None = None) -> int:
     stop, _ = rosnode.init(argv)
     node = rosnode.make_node(ACS)
     try:
-        return AcsNode(node, rosnode.node_parameters(node), stop).run()
+        with stop.exit_on_signal():  # nothing produced yet: a signal ends the process at once
+            core = AcsNode(node, rosnode.node_parameters(node), stop)
+        return core.run()
     finally:
         rosnode.shutdown(node)
 

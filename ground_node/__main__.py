@@ -4,6 +4,7 @@ from membrane_sil import early_signals
 
 early_signals.install()
 
-from ground_node.node import main  # noqa: E402  (after the handlers)
+from ground_node.node import main  # noqa: E402
+from membrane_sil.profiling import run_main  # noqa: E402  (after the handlers)
 
-raise SystemExit(main())
+raise SystemExit(run_main("ground_node", main))

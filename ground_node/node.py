@@ -173,7 +173,9 @@ def main(argv: list[str] | None = None) -> int:
     stop, _ = rosnode.init(argv)
     node = rosnode.make_node(GROUND)
     try:
-        return GroundNode(node, rosnode.node_parameters(node), stop).run()
+        with stop.exit_on_signal():  # nothing produced yet: a signal ends the process at once
+            core = GroundNode(node, rosnode.node_parameters(node), stop)
+        return core.run()
     finally:
         rosnode.shutdown(node)
 

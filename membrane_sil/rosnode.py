@@ -7,11 +7,12 @@ swallow the interrupt inside a manual spin loop, toolchain.md §5).
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import signal
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
 from membrane_sil import simtime
@@ -65,10 +66,25 @@ class StopFlag:
     def __init__(self) -> None:
         self.stop = False
         self.signal: int | None = None
+        self._immediate = False
 
     def __call__(self, signum: int, _frame: Any) -> None:
         self.stop = True
         self.signal = signum
+        if self._immediate:
+            raise SystemExit(0)
+
+    @contextlib.contextmanager
+    def exit_on_signal(self) -> Iterator[None]:
+        """While a node builds its core (plant equilibrium and compilation take seconds under load),
+        a signal ends the process at once with status 0: nothing has been produced that could be lost."""
+        if self.stop:
+            raise SystemExit(0)
+        self._immediate = True
+        try:
+            yield
+        finally:
+            self._immediate = False
 
     def install(self) -> StopFlag:
         signal.signal(signal.SIGINT, self)
@@ -88,13 +104,22 @@ def init(argv: list[str] | None = None) -> tuple[StopFlag, list[str]]:
     return flag, rclpy.utilities.remove_ros_args(args)
 
 
+EXECUTOR_ENV = "MEMBRANE_SIL_EXECUTOR"
+
+
 def make_executor(context: Any = None) -> Any:
-    """The executor every node uses: SingleThreadedExecutor (toolchain.md §4, the measured one).
-    rclpy's experimental EventsExecutor (MEMBRANE_SIL_EXECUTOR=events) halved the recorder's CPU in a
-    60 s run; it stays opt-in until it has been through the long runs."""
+    """The executor every node uses: rclpy's EventsExecutor (Jazzy >= 7.1.4, `rclpy.experimental`).
+    Measured with `sil bench graph --duration 200` on the same machine state: 12.3x real time against
+    8.6x with SingleThreadedExecutor (recorder CPU 7.9 -> 2.9 s, ground 3.5 -> 1.4 s, sensors 5.9 ->
+    3.9 s, acs 8.6 -> 6.1 s). MEMBRANE_SIL_EXECUTOR=single selects the SingleThreadedExecutor
+    (toolchain.md sec. 4). The project uses no timers (the EventsExecutor's known one-shot-timer issue,
+    ros2/rclcpp#2803, does not apply); lockstep and service calls are tested with both."""
     import os
 
-    if os.environ.get("MEMBRANE_SIL_EXECUTOR", "single") == "events":
+    choice = os.environ.get(EXECUTOR_ENV, "events")
+    if choice not in ("events", "single"):
+        raise ValueError(f"{EXECUTOR_ENV}={choice!r}: expected 'events' or 'single'")
+    if choice == "events":
         from rclpy.experimental import EventsExecutor
 
         return EventsExecutor(context=context)

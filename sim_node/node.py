@@ -295,7 +295,9 @@ def main(argv: list[str] | None = None) -> int:
     node = rosnode.make_node(SIM, use_sim_time=False)
     rc = 1
     try:
-        rc = SimNode(node, rosnode.node_parameters(node), stop).run()
+        with stop.exit_on_signal():  # building the plant takes seconds: nothing to lose yet
+            sim = SimNode(node, rosnode.node_parameters(node), stop)
+        rc = sim.run()
     finally:
         rosnode.shutdown(node)
     return rc
