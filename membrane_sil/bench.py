@@ -46,6 +46,10 @@ def graph(argv: list[str] | None = None) -> int:
         "control_steps": steps,
         "wall_ms_per_step": round(1e3 * s["wall_time_s"] / steps, 3) if steps else None,
         "lockstep_misses": s["lockstep_misses"],
+        "wall_ms_per_step_plant": round(1e3 * s["sim_wall_plant_s"] / steps, 3) if steps else None,
+        "wall_ms_per_step_waiting_for_command": round(1e3 * s["sim_wall_waiting_for_command_s"] / steps, 3)
+        if steps
+        else None,
         "exit_status": s["exit_status"],
         "processes": resources,
         "peak_rss_total_mb": round(rss_total, 1),
@@ -53,6 +57,11 @@ def graph(argv: list[str] | None = None) -> int:
     print(f"graph benchmark: {figures['scenario']} ({figures['plant_model']} plant), {steps} control steps")
     print(f"  real-time factor   {figures['real_time_factor']:.2f}x  ({figures['wall_time_s']:.1f} s wall)")
     print(f"  wall per step      {figures['wall_ms_per_step']} ms")
+    print(
+        f"    of which plant   {figures['wall_ms_per_step_plant']} ms, "
+        f"waiting for the ACS command {figures['wall_ms_per_step_waiting_for_command']} ms "
+        "(sensors + ACS + DDS), rest: sim_node publishing"
+    )
     print(f"  lockstep misses    {figures['lockstep_misses']}")
     for name, r in resources.items():
         print(f"  {name:<16} cpu {r['cpu_s']:8.2f} s   peak RSS {r['max_rss_mb']:7.1f} MB")

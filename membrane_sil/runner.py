@@ -220,6 +220,8 @@ def run_scenario(
         "wall_time_total_s": round(time.monotonic() - wall0, 3),
         "real_time_factor": float(diag.get("real_time_factor", 0.0)),
         "lockstep_misses": int(diag.get("lockstep_misses", 0)),
+        "sim_wall_plant_s": float(diag.get("wall_plant_s", 0.0)),
+        "sim_wall_waiting_for_command_s": float(diag.get("wall_waiting_s", 0.0)),
         "rejected_actuator_commands": int(diag.get("rejected_commands", 0)),
         "exit_status": exit_status,
         "final_mode": MODE_NAMES.get(final_status.mode, str(final_status.mode)) if final_status else "none",

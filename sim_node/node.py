@@ -79,6 +79,8 @@ class SimNode:
         self._truth_msg = TruthState()
         self.exit_status = "running"
         self.wall_start = 0.0
+        self.wall_plant_s = 0.0  # wall time inside the plant's advance (the graph's critical path ...)
+        self.wall_waiting_s = 0.0  # ... and waiting for the ACS command of the step (sensors + ACS + DDS)
 
     def _on_command(self, msg: Any) -> None:
         if msg.step >= self.stepper.step:
@@ -128,8 +130,6 @@ class SimNode:
     # -- publishing -------------------------------------------------------------------------
     def publish_state(self, truth: PlantTruth) -> None:
         t_ns = self.stepper.step * self.period_ns
-        self._clock_msg.clock.sec, self._clock_msg.clock.nanosec = simtime.split_ns(t_ns)
-        self.endpoints.pubs["/clock"].publish(self._clock_msg)
         m = self._truth_msg
         rosnode.stamp(m.header, t_ns)
         m.header.frame_id = "eci"
@@ -152,6 +152,11 @@ class SimNode:
         m.rejected_commands = self.stepper.counters.rejected_commands
         m.energy_j = float(truth.energy_j)
         self.endpoints.pubs["/truth/state"].publish(m)
+        # /clock after the truth: the truth starts the step's chain (sensors -> ACS) at once, while /clock
+        # (4 readers, ~0.8 ms to publish) goes out in parallel. No node takes its step time from /clock:
+        # every message is stamped from the step index.
+        self._clock_msg.clock.sec, self._clock_msg.clock.nanosec = simtime.split_ns(t_ns)
+        self.endpoints.pubs["/clock"].publish(self._clock_msg)
 
     def publish_reference(self) -> None:
         from membrane_sil_interfaces.msg import MembraneReference
@@ -188,6 +193,8 @@ class SimNode:
             "missed_steps": ",".join(map(str, c.missed_steps[:50])),
             "rejected_commands": c.rejected_commands,
             "last_rejection": c.last_rejection,
+            "wall_plant_s": f"{self.wall_plant_s:.3f}",
+            "wall_waiting_s": f"{self.wall_waiting_s:.3f}",
             "mode": self.mode,
             "exit_status": self.exit_status,
             "final": str(final).lower(),
@@ -247,7 +254,9 @@ class SimNode:
                     self.exit_status = "completed"
                     break
                 if self.mode == "lockstep":
+                    t_wait = time.monotonic()
                     cmd = self._wait_command()
+                    self.wall_waiting_s += time.monotonic() - t_wait
                     if self.stop.stop:
                         break
                     if cmd is None:
@@ -273,7 +282,9 @@ class SimNode:
                         self.log.error(f"actuator command rejected at step {self.stepper.step}: {reason}")
                 if self.mode == "lockstep" and self.max_speed > 0:
                     self._pace((self.stepper.step + 1) * self.period_ns, self.max_speed)
+                t_plant = time.monotonic()
                 self.stepper.advance()
+                self.wall_plant_s += time.monotonic() - t_plant
             else:
                 self.exit_status = "interrupted"
         except PlantStateError as e:
