@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from acs_node.control.controller import Controllers
 from acs_node.estimation.estimator import AttitudeEstimator
+from acs_node.estimation.mag_calibration import own_field
 from acs_node.fdir import Fdir
 from acs_node.mode_manager import Ack, ModeManager
 from membrane_sil import astro
@@ -77,6 +78,9 @@ class ControlOutput:
     covariance: FloatArray
     nis: float
     acks: list[Ack]
+    # estimator events that are not faults (star-tracker re-acquisition after an outage): count, last text
+    estimator_reacquisitions: int = 0
+    estimator_event: str = ""
 
 
 class FlightSoftware:
@@ -126,18 +130,10 @@ class FlightSoftware:
                 self.camera = (np.asarray(indices), np.asarray(displacement))
 
     def _own_field(self) -> FloatArray:
-        """Field of our own MTQ (dipole at its position) and wire loops at the magnetometer, T, body,
-        for the command applied while the sample was taken."""
-        c = self.p.get("magnetometer_compensation", {})
-        if not c.get("enabled", False):
-            return np.zeros(3)
-        r = np.asarray(c["magnetometer_position_body_m"], float) - np.asarray(c["mtq_position_body_m"], float)
-        d = float(np.linalg.norm(r))
-        u = r / d
-        m = self.mtq_in_force
-        b = 1e-7 * (3.0 * u * float(u @ m) - m) / d**3  # mu0 / 4 pi = 1e-7
-        loops = np.asarray(c["loop_coefficients_t_per_a"], float).reshape(-1, 3)
-        return b + self.currents_in_force[: len(loops)] @ loops
+        """Field of our own MTQ and wire loops at the magnetometer for the command in force."""
+        return own_field(
+            self.p.get("magnetometer_compensation", {}), self.mtq_in_force, self.currents_in_force
+        )
 
     def _camera_for_model(self) -> FloatArray | None:
         """The camera's displacements of the particles the modal estimate uses (None if not all seen)."""
@@ -267,6 +263,8 @@ class FlightSoftware:
             covariance=np.asarray(est.covariance, dtype=float),
             nis=float(nis),
             acks=acks,
+            estimator_reacquisitions=int(est.reacquisitions),
+            estimator_event=est.last_event,
         )
 
     def _limit(self, dipole: FloatArray, currents: FloatArray) -> tuple[FloatArray, FloatArray, bool]:

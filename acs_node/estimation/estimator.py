@@ -19,7 +19,14 @@ the mean rate over its interval) or, if it has not arrived yet, the last rate (z
 sigma, b̂ and P_bias from the parameters). The `NisMonitor`s (star tracker, magnetometer) trip on a
 windowed-NIS excess or a run of gated-out measurements: the filter is then marked diverged (invalid),
 `reset_count` grows and the next valid star-tracker quaternion re-initialises it (bias kept, covariance
-re-initialised). TRIAD from magnetometer + sun sensor is not implemented (no on-board sun ephemeris yet).
+re-initialised). Divergence is only declared while the tracker is in use: a returning tracker (no accepted
+update for `star_tracker_timeout_s`) whose gated-out solutions agree with each other re-initialises the
+attitude instead (`reacquire` event, `reacquisitions`, `events`). TRIAD from magnetometer + sun sensor is
+not implemented (no on-board sun ephemeris yet).
+
+**Gyro timing and magnetometer.** `gyro_sample_timing: instantaneous` propagates with the trapezoid of two
+samples; the magnetometer is calibrated (`MagCalibration`) while the tracker is active and used, corrected,
+only while it is not (docs/estimator.md).
 """
 
 from __future__ import annotations
@@ -34,15 +41,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from acs_node.estimation.divergence import NisMonitor
+from acs_node.estimation.divergence import NisMonitor, chi2_quantile
 from acs_node.estimation.field_model import DipoleFieldModel
-from acs_node.estimation.mag_calibration import MagBiasCalibration
-from acs_node.estimation.mekf import Mekf
+from acs_node.estimation.mag_calibration import MagCalibration
+from acs_node.estimation.mekf import Mekf, quat_exp, quat_mul
 from acs_node.estimation.orbit import OrbitKnowledge
 
 FloatArray = NDArray[np.float64]
 ACS_PARAMS = Path(__file__).resolve().parents[1] / "params" / "acs.yaml"
-_PRIORITY = {"gyro": 0, "star_tracker": 1, "magnetometer": 1, "reset": 2}
+_PRIORITY = {"gyro": 0, "star_tracker": 1, "magnetometer": 1, "reset": 2, "reacquire": 2}
 
 
 def default_params() -> dict[str, Any]:
@@ -61,6 +68,7 @@ class _Snapshot:
     b: FloatArray
     P: FloatArray
     rate: FloatArray
+    rate_ns: int | None
 
 
 @dataclass
@@ -80,11 +88,15 @@ class AttitudeEstimator:
         self.orbit = OrbitKnowledge(
             float(p["orbit_mu_m3ps2"]), float(p["orbit_step_s"]), float(p["orbit_max_age_s"])
         )
-        self.mag_cal = MagBiasCalibration(
-            float(p["mag_bias_time_constant_s"]),
-            float(p["mag_bias_max_attitude_sigma_rad"]),
-            bool(p["mag_bias_calibration"]),
+        self.mag_cal = MagCalibration(
+            str(p["mag_calibration"]),
+            float(p["mag_cal_prior_linear_sigma"]),
+            float(p["mag_cal_prior_bias_sigma_t"]),
+            float(p["mag_cal_noise_t"]),
+            float(p["mag_cal_bias_random_walk_t_rts"]),
+            float(p["mag_cal_max_attitude_sigma_rad"]),
         )
+        self.mag_cal_inflation = float(p["mag_cal_error_inflation"])
         win_p, rej = float(p["nis_window_probability"]), int(p["nis_max_rejections"])
         self.monitors = {
             "star_tracker": NisMonitor(3, int(p["nis_window_star_tracker"]), win_p, rej),
@@ -96,11 +108,21 @@ class AttitudeEstimator:
         }
         self.use_magnetometer = bool(p["use_magnetometer"])
         backup = bool(p["magnetometer_backup_only"])
-        self.mag_backup_ns = round(1e9 * float(p["star_tracker_timeout_s"])) if backup else -1
+        self.st_timeout_ns = round(1e9 * float(p["star_tracker_timeout_s"]))
+        self.mag_backup_ns = self.st_timeout_ns if backup else -1
+        timing = str(p["gyro_sample_timing"])
+        if timing not in ("instantaneous", "interval_mean"):
+            raise ValueError(
+                f"estimator.gyro_sample_timing must be instantaneous or interval_mean, got {timing!r}"
+            )
+        self.gyro_instantaneous = timing == "instantaneous"
         self._last_st_ns: int | None = None
         self.mag_sigma = float(p["magnetometer_sigma_t"])
         self.st_scale = float(p["star_tracker_sigma_scale"])
         self.history_ns = round(1e9 * float(p["history_s"]))
+        self.reacq_n = int(p["reacquisition_samples"])
+        self.reacq_bound = chi2_quantile(float(p["reacquisition_probability"]), 3 * (self.reacq_n - 1))
+        self.reacq_max_ns = round(1e9 * float(p["reacquisition_max_s"]))
         self.b0 = np.array(p["initial_bias_radps"], dtype=float)
         self.sigma_b0 = float(p["initial_bias_sigma_radps"])
         self.sigma_att0_floor = float(p["initial_attitude_sigma_floor_rad"])
@@ -108,6 +130,7 @@ class AttitudeEstimator:
         self._initialised = False
         self._t_ns = 0
         self._rate = np.zeros(3)
+        self._rate_ns: int | None = None  # stamp of the last gyro sample (None: none yet)
         # bookkeeping (first application only)
         self._events: list[_Event] = []
         self._keys: list[tuple[int, int, int]] = []
@@ -117,6 +140,12 @@ class AttitudeEstimator:
         self.nis_log: deque[tuple[int, str, float, bool]] = deque(maxlen=int(p["nis_log_length"]))
         self.reset_count = 0
         self._pending_reset: int | None = None
+        self._pending_reacq: tuple[int, FloatArray, FloatArray] | None = None
+        # re-acquisition after a tracker outage: start stamp and the rejected solutions (t, r_k, σ_k)
+        self._reacq: tuple[int, list[tuple[int, FloatArray, FloatArray]]] | None = None
+        self._last_st_sigma = np.ones(3)
+        self.reacquisitions = 0
+        self.events: deque[tuple[int, str]] = deque(maxlen=100)
         self.dropped_late = 0
         self.sun_body: tuple[int, FloatArray] | None = None
         self._bias_kept: FloatArray | None = None
@@ -185,13 +214,20 @@ class AttitudeEstimator:
         if rv is None:
             return
         b_ref = self.field.field_eci(rv[0])
-        if self.valid:
-            r = b - self.filter.predicted_body(b_ref)
+        b_pred = self.filter.predicted_body(b_ref)
+        if self.valid and self.tracker_active(int(t_ns)):  # learn only on star-tracker attitude
             att_sigma = math.sqrt(max(0.0, float(np.trace(self.filter.P[0:3, 0:3]))) / 3.0)
-            self.mag_cal.learn(int(t_ns), r, att_sigma)
+            self.mag_cal.learn(int(t_ns), b, b_pred, att_sigma)
+        else:
+            self.mag_cal.hold()
         if self._last_st_ns is not None and t_ns - self._last_st_ns <= self.mag_backup_ns:
             return  # star tracker active: magnetometer only calibrates (see docs/estimator.md)
-        self._submit(int(t_ns), "magnetometer", (b - self.mag_cal.bias, b_ref))
+        var = self.mag_sigma**2 + self.mag_cal_inflation * self.mag_cal.error_variance(b_pred)
+        self._submit(int(t_ns), "magnetometer", (self.mag_cal.correct(b), b_ref, math.sqrt(var)))
+
+    def tracker_active(self, t_ns: int) -> bool:
+        """An accepted star-tracker update within `star_tracker_timeout_s` before t."""
+        return self._last_st_ns is not None and t_ns - self._last_st_ns <= self.st_timeout_ns
 
     def gps(self, t_ns: int, r_eci: ArrayLike, v_eci: ArrayLike, fix: bool) -> None:
         self.orbit.gps(int(t_ns), r_eci, v_eci, bool(fix))
@@ -204,12 +240,20 @@ class AttitudeEstimator:
     # ---- event buffer -----------------------------------------------------------------------------
     def _snapshot(self) -> _Snapshot:
         f = self.filter
-        return _Snapshot(self._initialised, self._t_ns, f.q.copy(), f.b.copy(), f.P.copy(), self._rate.copy())
+        return _Snapshot(
+            self._initialised,
+            self._t_ns,
+            f.q.copy(),
+            f.b.copy(),
+            f.P.copy(),
+            self._rate.copy(),
+            self._rate_ns,
+        )
 
     def _restore(self, s: _Snapshot) -> None:
         self._initialised, self._t_ns = s.initialised, s.t_ns
         self.filter.restore((s.q, s.b, s.P))
-        self._rate = s.rate.copy()
+        self._rate, self._rate_ns = s.rate.copy(), s.rate_ns
 
     def _submit(self, t_ns: int, kind: str, payload: tuple[Any, ...]) -> None:
         self._seq += 1
@@ -233,6 +277,11 @@ class AttitudeEstimator:
             t_reset, self._pending_reset = self._pending_reset, None
             self._submit(t_reset, "reset", ())
             return
+        if self._pending_reacq is not None:
+            t_re, q_re, p_re = self._pending_reacq
+            self._pending_reacq = None
+            self._submit(t_re, "reacquire", (q_re, p_re))
+            return
         self._prune()
 
     def _prune(self) -> None:
@@ -242,10 +291,21 @@ class AttitudeEstimator:
             del self._events[:n]
             del self._keys[:n]
 
+    def _interval_rate(self, u_next: FloatArray) -> FloatArray:
+        """Measured rate held from the last gyro sample to the next one (u_next, its output).
+
+        interval_mean: the sample is the mean rate over its interval, so u_next itself.
+        instantaneous: the sample is the rate at its stamp; the interval mean to second order is the
+        trapezoid ½(u_prev + u_next) (a held end-of-interval rate lags by Δt/2: see docs/estimator.md).
+        """
+        if self.gyro_instantaneous and self._rate_ns is not None:
+            return 0.5 * (self._rate + u_next)
+        return u_next
+
     def _next_rate(self, i: int) -> FloatArray:
         for ev in self._events[i + 1 :]:
             if ev.kind == "gyro":
-                return ev.payload[0]
+                return self._interval_rate(ev.payload[0])
         return self._rate
 
     def _advance_to(self, t_ns: int, rate: FloatArray) -> None:
@@ -258,12 +318,17 @@ class AttitudeEstimator:
         t = ev.key[0]
         if ev.kind == "gyro":
             if self._initialised:
-                self._advance_to(t, ev.payload[0])
+                self._advance_to(t, self._interval_rate(ev.payload[0]))
             self._t_ns = max(self._t_ns, t)
-            self._rate = ev.payload[0]
+            self._rate, self._rate_ns = ev.payload[0], t
             return
         if ev.kind == "reset":
             self._initialised = False
+            return
+        if ev.kind == "reacquire":
+            if self._initialised:
+                self._advance_to(t, self._next_rate(i))
+                self.filter.reinitialise_attitude(ev.payload[0], ev.payload[1])
             return
         if ev.kind == "star_tracker" and not self._initialised:
             self._initialise(t, ev.payload[0], ev.payload[1], new)
@@ -273,9 +338,10 @@ class AttitudeEstimator:
         self._advance_to(t, self._next_rate(i))
         if ev.kind == "star_tracker":
             nis, ok = self.filter.update_attitude(ev.payload[0], ev.payload[1], self.gates["star_tracker"])
+            self._last_st_sigma = ev.payload[1]
         else:
             nis, ok = self.filter.update_vector(
-                ev.payload[0], ev.payload[1], self.mag_sigma, self.gates["magnetometer"]
+                ev.payload[0], ev.payload[1], ev.payload[2], self.gates["magnetometer"]
             )
         if new:
             self._record(t, ev.kind, nis, ok)
@@ -294,8 +360,11 @@ class AttitudeEstimator:
     def _record(self, t_ns: int, kind: str, nis: float, ok: bool) -> None:
         if kind == "star_tracker" and ok:
             self._last_st_ns = t_ns if self._last_st_ns is None else max(t_ns, self._last_st_ns)
+            self._reacq = None
         self.last_nis[kind] = nis
         self.nis_log.append((t_ns, kind, nis, ok))
+        if kind == "star_tracker" and not ok and self._reacquiring(t_ns):
+            return  # returning tracker, not yet in agreement with the filter: not a divergence
         if self.monitors[kind].add(nis, ok) and self._pending_reset is None:
             self.reset_count += 1
             self._bias_kept = self.filter.b.copy() if bool(self.params["reset_keeps_bias"]) else None
@@ -303,3 +372,53 @@ class AttitudeEstimator:
                 m.clear()
             self._pending_reset = t_ns
             self._last_st_ns = None
+            self._reacq = None
+            self.events.append((t_ns, "estimator diverged: reset, waiting for the star tracker"))
+
+    def _reacquiring(self, t_ns: int) -> bool:
+        """A gated-out tracker solution after an outage (docs/estimator.md, re-acquisition).
+
+        The run of rejections is a re-acquisition when it began with no accepted tracker update for more
+        than `star_tracker_timeout_s`. Its solutions, each q̂ ⊗ exp(r_k) with r_k the residual against the
+        gyro-propagated estimate, are collected; once the last `reacquisition_samples` agree with each
+        other (Σ (r_k − r̄)ᵀ R_k⁻¹ (r_k − r̄) below the chi2(3(N−1)) quantile, r̄ the weighted mean), the
+        attitude is re-initialised at the newest stamp: q̂ ⊗ exp(r̄), P_att = (Σ R_k⁻¹)⁻¹ (floored), bias
+        kept. A re-acquisition lasting more than `reacquisition_max_s` falls back to the divergence
+        monitor (False).
+        """
+        if self._reacq is None:
+            if self._last_st_ns is not None and t_ns - self._last_st_ns <= self.st_timeout_ns:
+                return False  # the tracker was in use: a divergence candidate
+            self._reacq = (t_ns, [])
+        start, buf = self._reacq
+        if t_ns - start > self.reacq_max_ns:
+            self._reacq = None
+            self.events.append((t_ns, "star-tracker re-acquisition failed: solutions inconsistent"))
+            return False
+        buf.append((t_ns, self.filter.last_residual.copy(), self._last_st_sigma))
+        del buf[: -self.reacq_n]
+        if len(buf) < self.reacq_n or self._pending_reacq is not None:
+            return True
+        r_arr = np.array([r for _, r, _ in buf])
+        w_arr = np.array([1.0 / np.asarray(s, dtype=float) ** 2 for _, _, s in buf])
+        info = w_arr.sum(axis=0)
+        mean = (w_arr * r_arr).sum(axis=0) / info
+        spread = float(((r_arr - mean) ** 2 * w_arr).sum())
+        if spread > self.reacq_bound:
+            return True
+        s0 = np.maximum(np.sqrt(1.0 / info), self.sigma_att0_floor)
+        self._pending_reacq = (t_ns, quat_mul(self.filter.q, quat_exp(mean)), np.diag(s0**2))
+        self.reacquisitions += 1
+        self._reacq = None
+        self._last_st_ns = t_ns
+        for m in self.monitors.values():
+            m.clear()
+        ang = float(np.linalg.norm(mean)) * 180.0 / math.pi * 3600.0
+        self.events.append(
+            (t_ns, f"star tracker re-acquired: attitude re-initialised ({ang:.0f} arcsec step)")
+        )
+        return True
+
+    @property
+    def last_event(self) -> str:
+        return self.events[-1][1] if self.events else ""

@@ -126,11 +126,21 @@ class Mekf:
         self.q = np.array([0.0, 0.0, 0.0, 1.0])
         self.b = np.zeros(3)
         self.P = np.eye(6)
+        self.last_residual = np.zeros(3)
 
     def initialise(self, q: ArrayLike, b: ArrayLike, P: ArrayLike) -> None:
         self.q = Q.normalize(q)
         self.b = np.array(b, dtype=float)
         self.P = np.array(P, dtype=float)
+
+    def reinitialise_attitude(self, q: ArrayLike, P_att: ArrayLike) -> None:
+        """New attitude and attitude covariance; bias and its covariance kept, cross terms dropped."""
+        self.q = Q.normalize(q)
+        P = self.P.copy()
+        P[0:3, :] = 0.0
+        P[:, 0:3] = 0.0
+        P[0:3, 0:3] = np.asarray(P_att, dtype=float)
+        self.P = 0.5 * (P + P.T)
 
     def copy_state(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         return self.q.copy(), self.b.copy(), self.P.copy()
@@ -175,8 +185,10 @@ class Mekf:
         return nis, True
 
     def update_attitude(self, q_meas: FloatArray, sigma_body: FloatArray, gate: float) -> tuple[float, bool]:
-        """Attitude-quaternion measurement (body -> eci) with 1σ (rad) about body x, y, z."""
+        """Attitude-quaternion measurement (body -> eci) with 1σ (rad) about body x, y, z.
+        The residual (body axes, before the update) is kept in `last_residual`."""
         r = quat_log(quat_mul(np.array([-self.q[0], -self.q[1], -self.q[2], self.q[3]]), q_meas))
+        self.last_residual = r
         H = np.zeros((3, 6))
         H[0:3, 0:3] = I3
         return self._update(r, H, np.diag(np.asarray(sigma_body, dtype=float) ** 2), gate)

@@ -32,30 +32,54 @@ acs_node:
                                              # 0.004 deg/s quantisation at 10 Hz, q^2 dt/12 [SN]: rss 2.13e-5
       gyro_rrw_rad_s15: 3.0e-08              # rad/s^1.5 sigma_u [tuned]: the 3.2e-10 RRW [SN, CJ] is far below
                                              # the 0.1 deg/hr flicker floor [SN]; 3e-8 covers it (bias NEES runs)
+      gyro_sample_timing: instantaneous      # instantaneous: a gyro sample is the rate at its stamp (sensors_node
+                                             # samples (I+S)C w(t_k) at the truth step, QRS11 analogue rate
+                                             # sensors [SN]), propagated with the trapezoid of two samples |
+                                             # interval_mean: the sample is the mean rate over its interval
       initial_bias_radps: [0.0, 0.0, 0.0]    # rad/s bias estimate at (re)initialisation [choice]
       initial_bias_sigma_radps: 2.0e-04      # rad/s 1-sigma prior [choice]: 10 deg/hr turn-on [AN] plus the
                                              # 1 mrad triad misalignment x 0.1 rad/s spin (1e-4, seen as bias)
       initial_attitude_sigma_floor_rad: 1.0e-04  # rad lower bound on the initial attitude 1-sigma (the first
                                              # star-tracker quaternion's claimed sigma is used above it) [choice]
       star_tracker_sigma_scale: 1.0          # multiplier on the tracker's claimed sigma (smear included) [SN]
-      magnetometer_sigma_t: 1.0e-06          # T 1-sigma per axis [tuned]: 1e-7 noise + 2.9e-8 quantisation [SN]
-                                             # white, plus ~6e-8 T of 0.1 % scale / 2 mrad misalignment of a
-                                             # 3e-5 T field [SN] correlated over ~10 s: white-equivalent at 10 Hz
-                                             # 6e-8 sqrt(2 x 10 s / 0.1 s) = 8.5e-7; rss rounded up
+      magnetometer_sigma_t: 2.5e-07          # T 1-sigma per axis of a calibrated sample in backup [tuned, NEES of
+                                             # the i = 0 noon blind spell]: 1.04e-7 noise + quantisation [SN]
+                                             # plus the correlated residual after calibration (tracker-roll
+                                             # error learned into E, ~5e-9 T over ~100 s: white-equivalent at
+                                             # 10 Hz 5e-9 sqrt(2 x 100 s / 0.1 s) = 2.2e-7); was 1e-6 T with
+                                             # the uncalibrated 2 mrad / 0.1 % errors
       use_magnetometer: true                 # bool: apply magnetometer updates
       magnetometer_backup_only: true         # bool: no magnetometer updates while the star tracker is active
-                                             # (its unmodelled 2 mrad misalignment / 0.1 % scale errors are
-                                             # correlated over the spin; they would bias the roll estimate)
+                                             # (the residual calibration errors are correlated over the spin;
+                                             # they would bias the roll estimate): it only calibrates then
       star_tracker_timeout_s: 2.0            # s without an accepted star-tracker update = tracker inactive
-      mag_bias_calibration: true             # bool: learn the body-frame magnetometer bias in flight
-      mag_bias_time_constant_s: 300.0        # s low-pass window [choice: >> the 63 s spin period]
-      mag_bias_max_attitude_sigma_rad: 1.0e-03   # rad: learn only while the attitude 1-sigma is below this
+      mag_calibration: affine                # affine: learn hard iron + drift c and the 3x3 scale/misalignment
+                                             # E of b_m = (I+E) b + c against the tracker attitude | bias: c
+                                             # only | off (mag_calibration.py, docs/estimator.md)
+      mag_cal_prior_linear_sigma: 3.0e-03    # 1-sigma prior of each element of E [SN: 2 mrad misalignment,
+                                             # 0.1 % scale factor, rounded up]
+      mag_cal_prior_bias_sigma_t: 1.0e-06    # T 1-sigma prior of c [choice: > the 3.9e-7 T hard iron, SN]
+      mag_cal_noise_t: 1.5e-07               # T 1-sigma per-sample noise of the calibration [SN: 1e-7 noise
+                                             # + 2.9e-8 quantisation = 1.04e-7, raised for the correlated
+                                             # tracker-attitude error]
+      mag_cal_bias_random_walk_t_rts: 2.0e-10  # T/sqrt(s) drift of c [SN bias_random_walk_t_rts]
+      mag_cal_max_attitude_sigma_rad: 1.0e-03  # rad: learn only while the attitude 1-sigma is below this
+                                             # (and an accepted tracker update is < star_tracker_timeout_s old)
+      mag_cal_error_inflation: 1000.0        # k: the calibration's own error variance h'P_c h (constant in
+                                             # body axes) enters the backup variance as k h'P_c h, i.e. as
+                                             # white noise correlated over k samples [choice: 100 s at 10 Hz]
       gate_nis_star_tracker: 30.0            # NIS gate, 3 dof [choice: chi2(3) 0.99999 quantile = 25.9]
       gate_nis_magnetometer: 30.0            # NIS gate, 3 dof [choice: as above]
       nis_window_star_tracker: 40            # accepted updates in the windowed NIS (10 s at 4 Hz) [choice]
       nis_window_magnetometer: 100           # accepted updates (10 s at 10 Hz) [choice]
       nis_window_probability: 0.99999        # chi2(N dof) quantile the windowed NIS sum is tested against
       nis_max_rejections: 8                  # consecutive gated-out updates of one sensor that declare divergence
+      reacquisition_samples: 4               # tracker solutions after an outage (no accepted update for more
+                                             # than star_tracker_timeout_s) that are gated out but agree with
+                                             # each other: re-initialise the attitude from them [choice: 1 s]
+      reacquisition_probability: 0.999       # chi2(3(N-1)) quantile their weighted spread must stay below
+      reacquisition_max_s: 60.0              # s of inconsistent returning solutions after which the run of
+                                             # rejections counts as a divergence again [choice]
       reset_keeps_bias: true                 # bool: keep the bias estimate across a reset (covariance re-set)
       history_s: 1.0                         # s of input history kept for late measurements [>= the 0.25 s
                                              # star-tracker latency + one 0.1 s step, SN]
