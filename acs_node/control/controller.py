@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from acs_node.control.allocation import ActuatorLimits, clip_to_limits, split_command
 from acs_node.control.config import DEFAULT_MEMBRANE_YAML
-from acs_node.control.feedforward import EarthPointingFeedForward
+from acs_node.control.feedforward import EarthPointingFeedForward, SplitAnalysis, vibration_free_loop_share
 from acs_node.control.frames import orbit_elements
 from acs_node.control.membrane_model import MembraneModel
 from acs_node.control.modal_estimate import ModalEstimate, ModalEstimator
@@ -37,7 +37,16 @@ DEFAULTS: dict[str, Any] = {
     "current_mode": "common",
     "limits": {"mtq_dipole_am2": 1000.0, "loop_current_a": 5.0, "strategy": "resolve", "rcond": 1.0e-6},
     "maneuver": {"gain_scale": 1.0, "kp": None, "kd": None, "ki": None},
-    "nominal": {"gain_scale": 1.0, "kp": None, "kd": None, "ki": None, "feedforward": True, "feedback": True},
+    "nominal": {
+        "gain_scale": 1.0,
+        "kp": None,
+        "kd": None,
+        "ki": None,
+        "feedforward": True,
+        "feedback": True,
+        "feedforward_split": "vibration_free",
+        "loop_share": None,
+    },
     "safe": {"law": "rate", "nutation_gain_per_s": 0.05, "spin_gain_per_s": 2.0e-3, "bdot_gain": 2.0e8},
     "estimator": {"camera_indices": None, "attitude_weight_m": 10.0, "rate_filter_s": 2.0},
 }
@@ -93,17 +102,31 @@ class Controllers:
             "maneuver": PseudoInversePID(self.model, _gains(self.cfg["maneuver"], n), mode),
             "nominal": PseudoInversePID(self.model, _gains(self.cfg["nominal"], n), mode),
         }
-        self.ff = EarthPointingFeedForward(self.model)
+        est = self.cfg["estimator"]
+        idx = est["camera_indices"]
+        self.camera_indices = (
+            membrane_layout.edge_indices() if idx is None else np.asarray(idx, dtype=np.int64)
+        )
+        nom = self.cfg["nominal"]
+        self.split: SplitAnalysis | None = None
+        if nom["loop_share"] is not None:
+            share = float(nom["loop_share"])
+        elif nom["feedforward_split"] == "thesis":
+            share = 1.0
+        elif nom["feedforward_split"] == "vibration_free":
+            self.split = vibration_free_loop_share(self.model, self.camera_indices)
+            share = self.split.loop_share
+        else:
+            raise ValueError(
+                "control.nominal.feedforward_split must be thesis | vibration_free, "
+                f"got {nom['feedforward_split']!r}"
+            )
+        self.ff = EarthPointingFeedForward(self.model, loop_share=share)
         self.safe_ctl = SafeController(
             self.model.inertia_transverse,
             self.model.inertia_spin,
             self.model.spin_rate,
             SafeGains(**self.cfg["safe"]),
-        )
-        est = self.cfg["estimator"]
-        idx = est["camera_indices"]
-        self.camera_indices = (
-            membrane_layout.edge_indices() if idx is None else np.asarray(idx, dtype=np.int64)
         )
         self.estimator = ModalEstimator(
             self.model, n, self.camera_indices, float(est["attitude_weight_m"]), float(est["rate_filter_s"])
@@ -215,6 +238,7 @@ class Controllers:
             "error_deg": float(np.degrees(est.tilt_rad)),
             "ff_mtq_z_am2": ff.mtq_z_am2,
             "ff_current_a": ff.current_a,
+            "ff_loop_share": self.ff.loop_share,
         }
         if cfg["feedback"]:
             res, _ = self.pid["nominal"].step(est.z, est.z_dot, b_body, time_s, self.limits, offset=off)

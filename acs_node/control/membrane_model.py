@@ -445,17 +445,70 @@ class MembraneModel:
             e[k] = 1.0
             # torque e x B on θ: rows 0..2 of q
             mtq[k] = P[0:3, :].T @ skew(e)
-        n_p = len(self.design)
         loop = np.zeros((len(self.loops), n_modes, 3))
-        for ell, seq in enumerate(self.loops):
-            fmap = np.zeros((3 * n_p, 3))  # node forces = fmap @ B
-            for a, b in itertools.pairwise(seq):
-                dr = self.equilibrium[b] - self.equilibrium[a]
-                blk = 0.5 * skew(dr)  # (I/2) dr x B
-                fmap[3 * a : 3 * a + 3] += blk
-                fmap[3 * b : 3 * b + 3] += blk
-            loop[ell] = P.T @ (self.J_nodes.T @ fmap)
+        for ell in range(len(self.loops)):
+            loop[ell] = P.T @ self.loop_force_map_q(ell)
         return mtq, loop
+
+    def loop_force_map_q(self, loop: int) -> FloatArray:
+        """n_q x 3: generalised force (q coordinates) of a unit current in `loop` is this @ B_body
+        (Lorentz force (I/2) Δr × B on each undeformed wire element, half to each end node)."""
+        fmap = np.zeros((3 * len(self.design), 3))  # node forces = fmap @ B
+        for a, b in itertools.pairwise(self.loops[loop]):
+            blk = 0.5 * skew(self.equilibrium[b] - self.equilibrium[a])  # (I/2) dr x B
+            fmap[3 * a : 3 * a + 3] += blk
+            fmap[3 * b : 3 * b + 3] += blk
+        return self.J_nodes.T @ fmap
+
+    def dipole_force_q(self, dipole_body: FloatArray, b_body: FloatArray) -> FloatArray:
+        """Generalised force of the hub MTQ: torque m × B on the θ rows."""
+        out = np.zeros(self.n_q)
+        out[0:3] = np.cross(dipole_body, b_body)
+        return out
+
+    def precession_load_q(self, axis_rate_body: FloatArray) -> FloatArray:
+        """Generalised inertial force (q coordinates) of turning the spinning reference frame.
+
+        The reference of Earth pointing spins at ω_s about z_b while its spin axis turns at the
+        rate vector ν (body axes, ν ⊥ z_b, fixed in the orbit frame, so ν̇_b = −ω_s ẑ × ν in the
+        spinning frame): every mass point at r (equilibrium, body axes) needs, to first order in
+        |ν|, the extra acceleration a = [S(ν̇) + S(ω_s ẑ) S(ν) + S(ν) S(ω_s ẑ)] r
+        (thesis (5-1)–(5-3)); the returned load is −Σ m a mapped to q (free particles through J,
+        the hub through its 6 virtual points). Its net torque is I_S ω_s ẑ × ν = −Ḣ of the
+        nadir-locked spinner, (5-2) + (5-3).
+        """
+        nu = np.asarray(axis_rate_body, dtype=float)
+        w0 = skew(np.array([0.0, 0.0, self.spin_rate]))
+        acc = skew(-w0 @ nu) + w0 @ skew(nu) + skew(nu) @ w0
+        f = np.zeros(3 * len(self.design))
+        for k in self.free_nodes:
+            f[3 * k : 3 * k + 3] = -self.masses[k] * (acc @ self.equilibrium[k])
+        out = self.J_nodes.T @ f
+        vp, vm = self.hub_virtual_points()
+        for r, m in zip(vp, vm, strict=True):
+            out += self._hub_map(r).T @ (-m * (acc @ r))
+        return out
+
+    def rigid_rotation_map(self) -> FloatArray:
+        """n_q x 3: q of a small rigid rotation φ of the whole craft about the system CM (columns φ_k);
+        its transpose maps a generalised force to the total torque."""
+        out = np.zeros((self.n_q, 3))
+        for k in range(3):
+            e = np.zeros(3)
+            e[k] = 1.0
+            out[0:3, k] = e
+            out[6:, k] = np.cross(e, self.equilibrium[self.free_nodes]).ravel()
+        return out
+
+    def harmonic_response(self, load: NDArray[np.complex128], omega: float) -> NDArray[np.complex128]:
+        """Steady state X of M q̈ + G q̇ + K q = Re[load e^{iωt}] (q = Re[X e^{iωt}], undamped, full model;
+        `load` n_q or n_q x k).
+
+        Least squares, so a load with no component on a mode resonant at ω (the rigid tilt at ω_s for
+        a torque-free load) is solved."""
+        dyn = self.K - omega**2 * self.M + 1j * omega * self.G
+        sol = np.linalg.lstsq(dyn, load, rcond=1e-12)[0]
+        return np.asarray(sol, dtype=np.complex128)
 
     def measurement_matrix(self, indices: IntArray) -> FloatArray:
         """Linear map q -> body-axes displacements of `indices` relative to the body frame at the system CM

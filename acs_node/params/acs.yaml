@@ -107,6 +107,15 @@ acs_node:
         ki: null
         feedforward: true
         feedback: true
+        feedforward_split: vibration_free  # how the (5-9)/(5-10) torque n_o w_s I_S / (B0 cos i) is split between
+                                  # MTQ (hub) and loops (membrane). thesis: loops carry the membrane share
+                                  # 2 sum m x^2 (kappa = 1, 488 A m^2 / 2.19 A; forced corner amplitude
+                                  # 0.22 m, the loop perimeter force does not match the membrane's
+                                  # mass-distributed inertial load). vibration_free: kappa from the FSW's
+                                  # linear model at start-up, minimising the forced out-of-plane response
+                                  # of the camera nodes (kappa = 0.875: 550 A m^2 / 1.92 A; docs/control.md)
+        loop_share: null          # kappa (dimensionless) fixed by hand: the loops' fraction of the membrane
+                                  # share; overrides feedforward_split when set (null = from the split)
       safe:
         law: rate                 # rate (nutation damping + spin hold) | bdot (spin-compensated B-dot)
         nutation_gain_per_s: 0.05

@@ -1,15 +1,21 @@
 """Closed-loop checks of acs_node.control with the nonlinear plant and TRUTH feedback (test-only).
 
     .venv/bin/python -m tests.acs_control.closed_loop_check maneuver --duration 3600 [--unlimited]
-    .venv/bin/python -m tests.acs_control.closed_loop_check nominal --duration 1500
+    .venv/bin/python -m tests.acs_control.closed_loop_check nominal --duration 1500 \
+        --formulation scaled_inplane [--acs-yaml] [--set '{"nominal": {"feedback": false}}'] [--trace F.npz]
 
 Attitude, rate, field, orbit and the camera displacements come from the plant's truth (ideal sensors,
-as in the thesis). Prints error vs time, final error and the max corner displacement.
+as in the thesis). Prints error vs time, final error and the max corner displacement. The pointing
+error maximum is taken over every control step. `--formulation scaled_inplane` selects the fast plant
+(sim_node/plant/formulation.py); `--acs-yaml` starts from the `control:` block and limits of
+acs_node/params/acs.yaml (as the flight software does) instead of the controller defaults; `--set`
+merges a JSON fragment on top; `--trace` saves per-step time, error, corner, commands and modal estimate.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import time
 from dataclasses import dataclass, field
@@ -17,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from acs_node.control.config import load_control_params
 from acs_node.control.controller import Controllers
 from membrane_sil import membrane_layout
 from membrane_sil import quaternion as Q
@@ -29,6 +36,7 @@ class RunResult:
     times: list[float] = field(default_factory=list)
     error_deg: list[float] = field(default_factory=list)
     corner_max_m: float = 0.0
+    error_max_deg: float = 0.0  # over every control step
     mtq_max: float = 0.0
     current_max: float = 0.0
     saturated_fraction: float = 0.0
@@ -43,16 +51,23 @@ def run(
     log_every_s: float = 100.0,
     params: dict[str, Any] | None = None,
     verbose: bool = True,
+    formulation: str = "reference",
+    acs_yaml: bool = False,
+    trace: dict[str, list[Any]] | None = None,
 ) -> RunResult:
-    cfg: dict[str, Any] = dict(params or {})
+    cfg: dict[str, Any] = load_control_params() if acs_yaml else {}
+    for k, v in (params or {}).items():
+        cfg[k] = (dict(cfg.get(k) or {}) | v) if isinstance(v, dict) else v
     if unlimited:
-        cfg["limits"] = {"mtq_dipole_am2": None, "loop_current_a": None}
+        cfg["limits"] = dict(cfg.get("limits") or {}) | {"mtq_dipole_am2": None, "loop_current_a": None}
     ctl = Controllers(cfg)
+    fo: dict[str, Any] = {"integrator.formulation": formulation}
     if mode == "maneuver":
-        plant = MembranePlant.from_yaml()  # defaults: i = 99.5 deg, orbit-plane start, 10 deg tilt
+        plant = MembranePlant.from_yaml(overrides=fo)  # defaults: i = 99.5 deg, orbit-plane start, 10 deg
     else:
         plant = MembranePlant.from_yaml(
-            overrides={"orbit.inclination_deg": 0.0, "initial.base_attitude": "lvlh"}, initial_tilt_deg=0.0
+            overrides={"orbit.inclination_deg": 0.0, "initial.base_attitude": "lvlh"} | fo,
+            initial_tilt_deg=0.0,
         )
     design = membrane_layout.design_positions()
     corners = membrane_layout.corner_indices()
@@ -118,6 +133,21 @@ def run(
             np.max(np.abs(tr.membrane_positions_body[corners, 2] - plant.membrane_reference_body[corners, 2]))
         )
         out.corner_max_m = max(out.corner_max_m, corner)
+        out.error_max_deg = max(out.error_max_deg, err)
+        if trace is not None:
+            for key, val in (
+                ("t", tr.time_s),
+                ("err", err),
+                ("corner", corner),
+                ("m", m),
+                ("cur", cur),
+                ("sat", sat),
+                ("z", est.z),
+                ("z_dot", est.z_dot),
+                ("b", b_body),
+                ("membrane_z", tr.membrane_positions_body[:, 2] - plant.membrane_reference_body[:, 2]),
+            ):
+                trace.setdefault(key, []).append(np.copy(val))
         out.mtq_max = max(out.mtq_max, float(np.max(np.abs(m))))
         out.current_max = max(out.current_max, float(np.max(np.abs(cur))))
         n_sat += int(sat)
@@ -147,11 +177,12 @@ def run(
         err = float(np.degrees(np.arccos(np.clip(tr.spin_axis_eci @ h / np.linalg.norm(h), -1, 1))))
     out.times.append(tr.time_s)
     out.error_deg.append(err)
+    out.error_max_deg = max(out.error_max_deg, err)
     out.saturated_fraction = n_sat / max(n_steps, 1)
     out.wall_s = time.time() - t0
     if verbose:
         print(
-            f"FINAL t={tr.time_s:.1f}s err={err:.4f}deg max_err={max(out.error_deg):.4f} "
+            f"FINAL t={tr.time_s:.1f}s err={err:.4f}deg max_err={out.error_max_deg:.4f} "
             f"corner_max={out.corner_max_m:.4f}m mtq_max={out.mtq_max:.1f} I_max={out.current_max:.3f} "
             f"sat_frac={out.saturated_fraction:.2f} wall={out.wall_s:.0f}s",
             flush=True,
@@ -167,8 +198,25 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dt", type=float, default=0.5)
     ap.add_argument("--unlimited", action="store_true")
     ap.add_argument("--log-every", type=float, default=100.0)
+    ap.add_argument("--formulation", choices=["reference", "scaled_inplane"], default="reference")
+    ap.add_argument("--acs-yaml", action="store_true", help="start from acs.yaml's control block and limits")
+    ap.add_argument("--set", default=None, help="JSON control-parameter fragment merged on top")
+    ap.add_argument("--trace", default=None, help="save a per-step trace to this .npz file")
     a = ap.parse_args(argv)
-    run(a.mode, a.duration, a.dt, a.unlimited, a.log_every)
+    tr: dict[str, list[Any]] | None = {} if a.trace else None
+    run(
+        a.mode,
+        a.duration,
+        a.dt,
+        a.unlimited,
+        a.log_every,
+        params=json.loads(a.set) if a.set else None,
+        formulation=a.formulation,
+        acs_yaml=a.acs_yaml,
+        trace=tr,
+    )
+    if a.trace and tr is not None:
+        np.savez_compressed(a.trace, **{k: np.asarray(v) for k, v in tr.items()})
     return 0
 
 

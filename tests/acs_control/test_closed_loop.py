@@ -2,7 +2,7 @@
 
 Fast: 100 s of MANEUVER from a 10° tilt (i = 99.5°, orbit-plane start) — the error decreases and the
 limits hold. Slow (MEMBRANE_SIL_SLOW=1): the 3600 s MANEUVER toward < 0.1° and NOMINAL Earth pointing at
-i = 0 within 0.5° of nadir.
+i = 0 within 0.5° of nadir with the corner below 0.20 m (one orbit: test_nominal_vibration.py).
 """
 
 from __future__ import annotations
@@ -44,5 +44,6 @@ def test_maneuver_converges_slow() -> None:
 
 @pytest.mark.slow
 def test_nominal_earth_pointing_slow() -> None:
-    res = run("nominal", 900.0, log_every_s=25.0, verbose=False)
-    assert max(res.error_deg) < 0.5  # thesis V26: 0.371°
+    res = run("nominal", 900.0, log_every_s=25.0, verbose=False)  # reference plant formulation
+    assert res.error_max_deg < 0.5  # thesis V26: 0.371°
+    assert res.corner_max_m < 0.20  # vibration-free split (thesis split: 0.26-0.28 m)
