@@ -59,6 +59,9 @@ class SimNode:
         self.exit_on_completion = bool(cfg.get("exit_on_completion", True))
         plant_params = load_yaml(cfg["plant_file"])
         plant = make_plant(cfg["plant_model"], plant_params, cfg["orbit"], cfg["initial"])
+        warm_up = getattr(plant, "warm_up", None)
+        if warm_up is not None:
+            warm_up()  # compile before the graph starts, so that the run's wall time is the run's
         faults = ActuatorFaults(parse_actuator_faults(cfg.get("actuator_faults", [])))
         self.stepper = Stepper(plant, self.period_ns * 1e-9, float(cfg["duration_s"]), faults)
         env = cfg["environment"]

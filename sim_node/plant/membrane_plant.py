@@ -296,6 +296,11 @@ class MembranePlant:
         self._state = y
         self._time_s = self._time_s + duration_s
 
+    def warm_up(self) -> None:
+        """Compile the integrator now (~1.7 s once per process) instead of inside the first step."""
+        y = self._state.copy()
+        rk4_advance(y, self._time_s, self._dt, 0, 0.0, self._model, np.zeros(3), np.zeros(self._n_loops), 1)
+
     def truth(self) -> PlantTruth:
         y = self._state
         model = self._model
