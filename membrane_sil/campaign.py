@@ -29,6 +29,9 @@ COLUMNS = (
     "corner_displacement_max_m",
     "actuator_saturation_time_s",
     "mode_changes",
+    "fdir_events",
+    "transverse_rate_final_radps",
+    "spin_rate_final_radps",
     "real_time_factor",
     "lockstep_misses",
 )

@@ -21,7 +21,8 @@ from typing import Any, TextIO
 
 from membrane_sil import params as P
 from membrane_sil.commands import MODE_NAMES
-from membrane_sil.ros_env import die_with_parent, ensure_localhost_discovery, graph_environment
+from membrane_sil.cpu_affinity import child_setup, node_cores, off_chain_cores, reserve_chain_core
+from membrane_sil.ros_env import ensure_localhost_discovery, graph_environment
 from membrane_sil.scenario import Scenario
 from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
 
@@ -151,7 +152,11 @@ def run_scenario(
 
     old_handlers = {s: signal.signal(s, _on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     wall0 = time.monotonic()
-    with allocated_domain(domain_id) as did:
+    placement = str(scn.data["lockstep"]["cpu_affinity"])
+    all_cores = set(os.sched_getaffinity(0))
+    with allocated_domain(domain_id) as did, reserve_chain_core(placement) as chain_core:
+        if chain_core is not None:  # the recorder (this process's threads, created below) off the chain
+            os.sched_setaffinity(0, off_chain_cores(chain_core, all_cores))
         from membrane_sil.bag import BagWriter
         from membrane_sil.recorder import Recorder
 
@@ -180,7 +185,7 @@ def run_scenario(
                     stderr=subprocess.STDOUT,
                     stdin=subprocess.DEVNULL,
                     start_new_session=True,  # a terminal's Ctrl-C reaches sil only; sil stops the nodes
-                    preexec_fn=die_with_parent,
+                    preexec_fn=child_setup(node_cores(node, chain_core, all_cores)),
                 )
             status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0)
         finally:
@@ -190,6 +195,7 @@ def run_scenario(
             recorder.close()
             for s, h in old_handlers.items():
                 signal.signal(s, h)
+            os.sched_setaffinity(0, all_cores)
     import resource
 
     own = resource.getrusage(resource.RUSAGE_SELF)

@@ -62,6 +62,7 @@ CONSTRAINTS: dict[str, tuple[Callable[[Any], bool], str]] = {
     "lockstep.mode": (lambda v: v in ("lockstep", "free"), "must be 'lockstep' or 'free'"),
     "lockstep.real_time_factor": (lambda v: v > 0, "must be > 0"),
     "lockstep.max_speed": (lambda v: v >= 0, "must be >= 0 (0 = unlimited)"),
+    "lockstep.cpu_affinity": (lambda v: v in ("auto", "off"), "must be 'auto' or 'off'"),
     "orbit.altitude_km": (lambda v: 150.0 <= v <= 100000.0, "must be in [150, 100000] km"),
     "orbit.inclination_deg": (lambda v: 0.0 <= v <= 180.0, "must be in [0, 180] deg"),
     "orbit.raan_deg": (lambda v: -360.0 <= v <= 360.0, "must be in [-360, 360] deg"),

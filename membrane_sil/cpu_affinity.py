@@ -1,0 +1,71 @@
+"""CPU placement of one graph (`lockstep.cpu_affinity`, docs/architecture.md "Speed").
+
+A lockstep step is a serial chain: sim_node -> sensors_node -> acs_node -> sim_node. On these
+KVM machines a wake-up across vCPUs costs ~0.3 ms, so the chain runs fastest on ONE core while the
+off-chain work (recorder in the `sil` process, ground_node) uses the others. Measured with
+`sil bench graph --duration 300`: 17.6x with the chain on one core and recorder/ground on the other,
+16.3x unplaced, 14.2x with sim_node and sensors/ACS on different cores.
+
+`auto` reserves a core machine-wide (a lock file per core, so that concurrent graphs — a campaign,
+pytest-xdist — take different cores); with no free core, or a single core, nothing is pinned.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import os
+import tempfile
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+LOCK_DIR = Path(tempfile.gettempdir()) / "membrane_sil_cores"
+CHAIN_NODES = ("sim_node", "sensors_node", "acs_node")
+
+
+@contextlib.contextmanager
+def reserve_chain_core(mode: str) -> Iterator[int | None]:
+    """The core this graph's lockstep chain runs on (None: leave placement to the OS)."""
+    available = sorted(os.sched_getaffinity(0))
+    if mode != "auto" or len(available) < 2:
+        yield None
+        return
+    LOCK_DIR.mkdir(exist_ok=True)
+    for core in available:
+        handle = open(LOCK_DIR / f"{core}.lock", "w")  # held for the whole run
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.close()
+            continue
+        try:
+            yield core
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+            handle.close()
+        return
+    yield None
+
+
+def node_cores(node: str, chain_core: int | None, all_cores: set[int]) -> set[int] | None:
+    """The cores a node process may run on (None: unchanged). `sil` itself (the recorder) takes the
+    off-chain set too: `off_chain_cores`."""
+    if chain_core is None:
+        return None
+    return {chain_core} if node in CHAIN_NODES else off_chain_cores(chain_core, all_cores)
+
+
+def off_chain_cores(chain_core: int, all_cores: set[int]) -> set[int]:
+    return (all_cores - {chain_core}) or {chain_core}
+
+
+def child_setup(cores: set[int] | None) -> Callable[[], None]:
+    """A Popen preexec_fn: die with the parent (ros_env.die_with_parent), then take `cores`."""
+    from membrane_sil.ros_env import die_with_parent
+
+    def setup() -> None:
+        die_with_parent()
+        if cores is not None:
+            os.sched_setaffinity(0, cores)
+
+    return setup

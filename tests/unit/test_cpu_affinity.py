@@ -1,0 +1,30 @@
+import os
+from pathlib import Path
+
+import pytest
+
+from membrane_sil import cpu_affinity
+from membrane_sil.cpu_affinity import node_cores, reserve_chain_core
+
+
+@pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")
+def test_concurrent_graphs_take_different_chain_cores(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr(cpu_affinity, "LOCK_DIR", tmp_path)  # not the machine-wide locks of live runs
+    cores = set(os.sched_getaffinity(0))
+    with reserve_chain_core("auto") as first, reserve_chain_core("auto") as second:
+        assert first is not None and second is not None and first != second
+        if len(cores) == 2:
+            with reserve_chain_core("auto") as third:
+                assert third is None  # no free core: the OS places that graph
+    with reserve_chain_core("off") as none:
+        assert none is None
+
+
+def test_chain_nodes_share_one_core_and_the_rest_take_the_others() -> None:
+    cores = {0, 1}
+    assert node_cores("sim_node", 1, cores) == node_cores("acs_node", 1, cores) == {1}
+    assert node_cores("sensors_node", 1, cores) == {1}
+    assert node_cores("ground_node", 1, cores) == {0}
+    assert node_cores("ground_node", None, cores) is None
