@@ -92,6 +92,7 @@ class AcsNode:
         s.saturation_time_s = float(out.saturation_time_s)
         s.fdir_events, s.last_fdir_event = out.fdir_events, out.last_fdir_event
         s.rejected_commands = out.rejected_commands
+        s.estimator_reacquisitions, s.last_estimator_event = out.estimator_reacquisitions, out.estimator_event
         self.endpoints.pubs["/acs/status"].publish(s)
         e = self._est
         rosnode.stamp(e.header, out.time_ns)

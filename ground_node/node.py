@@ -53,6 +53,7 @@ class GroundNode:
         node.create_service(SendModeCommand, SEND_COMMAND_SERVICE, self._on_send_command)
         self.last_mode: int | None = None
         self.last_fdir = 0
+        self.last_reacquisitions = 0
         path = cfg.get("telemetry_log", "")
         self.telemetry = open(path, "a") if path else None
 
@@ -105,6 +106,12 @@ class GroundNode:
             self.log.warning(f"t={t:.1f} s: FDIR event {msg.fdir_events}: {msg.last_fdir_event}")
             self._event(t=t, event="fdir", count=msg.fdir_events, last=msg.last_fdir_event)
             self.last_fdir = msg.fdir_events
+        if msg.estimator_reacquisitions != self.last_reacquisitions:
+            self.log.info(f"t={t:.1f} s: estimator: {msg.last_estimator_event}")
+            self._event(
+                t=t, event="estimator", count=msg.estimator_reacquisitions, last=msg.last_estimator_event
+            )
+            self.last_reacquisitions = msg.estimator_reacquisitions
         if t >= self.next_telemetry_s:
             self.next_telemetry_s = t + self.telemetry_period_s
             cmd = self.last_actuator_cmd

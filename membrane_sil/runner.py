@@ -233,6 +233,7 @@ def run_scenario(
         "final_mode": MODE_NAMES.get(final_status.mode, str(final_status.mode)) if final_status else "none",
         "mode_changes": int(final_status.mode_changes) if final_status else 0,
         "fdir_events": int(final_status.fdir_events) if final_status else 0,
+        "estimator_reacquisitions": int(final_status.estimator_reacquisitions) if final_status else 0,
         "domain_id": did,
         "node_exit_codes": codes,
         "node_resources": usage,

@@ -30,3 +30,8 @@ uint32 fdir_events
 string last_fdir_event
 
 uint32 rejected_commands
+
+# Attitude estimator: re-initialisations from a returning star tracker after an outage (not
+# divergences, docs/estimator.md) and its most recent event ("" if none).
+uint32 estimator_reacquisitions
+string last_estimator_event
