@@ -353,8 +353,35 @@ def rows_feed_forward() -> list[Row]:
     ]
 
 
+def kinematic_dalpha3_deg(tilt_deg: float) -> float:
+    """Half peak-to-peak of delta alpha_3 = alpha_3 - psi for a RIGID spin psi about an axis tilted by
+    tilt_deg from the base z axis: the 3-1-2 angle coupling alone (~ tilt^2 / 4), no dynamics."""
+    tilt = math.radians(tilt_deg)
+    c, s = math.cos(tilt), math.sin(tilt)
+    r_tilt = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    d3 = []
+    for psi in np.linspace(0.0, 2.0 * math.pi, 721):
+        cp, sp = math.cos(psi), math.sin(psi)
+        r = r_tilt @ np.array([[cp, -sp, 0.0], [sp, cp, 0.0], [0.0, 0.0, 1.0]])
+        d3.append((euler_312_deg(r)[2] - math.degrees(psi) + 180.0) % 360.0 - 180.0)
+    return 0.5 * float(np.ptp(d3))
+
+
+def quasi_static_corner_m(params: Any, tilt_deg: float) -> float:
+    """Corner deflection the gravity gradient alone holds against centrifugal stiffening: the normal
+    tidal acceleration 3 n^2 rho sin(tilt) cos(tilt) at the corner radius rho, divided by omega_s^2."""
+    n2 = params.orbit.mean_motion_rad_s**2
+    rho = math.sqrt(2.0) * 0.5 * params.membrane.side_m
+    tilt = math.radians(tilt_deg)
+    a_normal = 3.0 * n2 * rho * math.sin(tilt) * math.cos(tilt)
+    return a_normal / params.initial.spin_rate_rad_s**2
+
+
 def rows_gravity(formulation: str, duration_s: float) -> list[Row]:
     h = simulate(formulation, duration_s)
+    params = MembranePlant.from_yaml().params
+    kin = kinematic_dalpha3_deg(10.0)
+    z_qs = quasi_static_corner_m(params, 10.0)
     a1m = float(np.max(np.abs(h["alpha"][:, 0])))
     a2m = float(np.max(np.abs(h["alpha"][:, 1])))
     d3 = h["dalpha3"] - np.polyval(np.polyfit(h["t"], h["dalpha3"], 1), h["t"])
@@ -380,7 +407,10 @@ def rows_gravity(formulation: str, duration_s: float) -> list[Row]:
             "50 %",
             _within(d3amp, 0.0438, 0.5),
             note + f"; half peak-to-peak after removing the linear drift "
-            f"({np.polyfit(h['t'], h['dalpha3'], 1)[0] * 1e3:.3g} mdeg/s)",
+            f"({np.polyfit(h['t'], h['dalpha3'], 1)[0] * 1e3:.3g} mdeg/s). A RIGID spin about an axis "
+            f"tilted 10 deg already gives {kin:.4f} deg (3-1-2 angle coupling, ~tilt^2/4): ours is that "
+            "kinematic term; the thesis's 0.0438 is one tenth of it, so we read it as a factor-10 slip "
+            "in the thesis (or another angle definition), not as a dynamics difference",
         ),
         Row(
             "V11",
@@ -389,9 +419,11 @@ def rows_gravity(formulation: str, duration_s: float) -> list[Row]:
             f"{cmax:.3g}",
             "factor 2",
             0.5 <= cmax / 0.00286 <= 2.0,
-            note + f"; spectrum peaks {freqs} Hz (thesis 0.0157, 0.0187, "
-            "0.0470). Our corner stays at the 0.1 mm level: the tilted free spin with gravity excites "
-            "little membrane motion; the thesis run length is unknown",
+            note + f"; spectrum peaks {freqs} Hz (thesis 0.0157, 0.0187, 0.0470). The tidal load "
+            f"normal to the tilted membrane held by centrifugal stiffening gives {z_qs * 1e3:.2f} mm "
+            "(3 n^2 rho sin cos tilt / omega_s^2), which ours matches; the thesis's 2.86 mm is ~5x "
+            "that, presumably a start transient (its initial shape is not the exact spinning "
+            "equilibrium we start from); unresolved",
         ),
     ]
 

@@ -54,6 +54,7 @@ def run(
     formulation: str = "reference",
     acs_yaml: bool = False,
     trace: dict[str, list[Any]] | None = None,
+    inclination_deg: float = 0.0,
 ) -> RunResult:
     cfg: dict[str, Any] = load_control_params() if acs_yaml else {}
     for k, v in (params or {}).items():
@@ -66,7 +67,7 @@ def run(
         plant = MembranePlant.from_yaml(overrides=fo)  # defaults: i = 99.5 deg, orbit-plane start, 10 deg
     else:
         plant = MembranePlant.from_yaml(
-            overrides={"orbit.inclination_deg": 0.0, "initial.base_attitude": "lvlh"} | fo,
+            overrides={"orbit.inclination_deg": inclination_deg, "initial.base_attitude": "lvlh"} | fo,
             initial_tilt_deg=0.0,
         )
     design = membrane_layout.design_positions()
@@ -202,6 +203,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--acs-yaml", action="store_true", help="start from acs.yaml's control block and limits")
     ap.add_argument("--set", default=None, help="JSON control-parameter fragment merged on top")
     ap.add_argument("--trace", default=None, help="save a per-step trace to this .npz file")
+    ap.add_argument("--inclination", type=float, default=0.0, help="nominal: orbit inclination, deg")
     a = ap.parse_args(argv)
     tr: dict[str, list[Any]] | None = {} if a.trace else None
     run(
@@ -214,6 +216,7 @@ def main(argv: list[str] | None = None) -> int:
         formulation=a.formulation,
         acs_yaml=a.acs_yaml,
         trace=tr,
+        inclination_deg=a.inclination,
     )
     if a.trace and tr is not None:
         np.savez_compressed(a.trace, **{k: np.asarray(v) for k, v in tr.items()})
