@@ -69,6 +69,7 @@ class _Snapshot:
     P: FloatArray
     rate: FloatArray
     rate_ns: int | None
+    k: FloatArray
 
 
 @dataclass
@@ -125,6 +126,7 @@ class AttitudeEstimator:
         self.reacq_max_ns = round(1e9 * float(p["reacquisition_max_s"]))
         self.b0 = np.array(p["initial_bias_radps"], dtype=float)
         self.sigma_b0 = float(p["initial_bias_sigma_radps"])
+        self.sigma_k0 = float(p["gyro_spin_coefficient_sigma"])
         self.sigma_att0_floor = float(p["initial_attitude_sigma_floor_rad"])
         # filter-level state (restored on replay)
         self._initialised = False
@@ -149,6 +151,7 @@ class AttitudeEstimator:
         self.dropped_late = 0
         self.sun_body: tuple[int, FloatArray] | None = None
         self._bias_kept: FloatArray | None = None
+        self._k_kept: FloatArray | None = None
 
     # ---- outputs ----------------------------------------------------------------------------------
     @property
@@ -172,15 +175,26 @@ class AttitudeEstimator:
     @property
     def rate_body(self) -> FloatArray:
         """Bias-corrected rate of the last gyro sample (rad/s, body)."""
-        return self._rate - self.filter.b
+        return self._rate - self.filter.rate_error(self._rate)
 
     @property
     def gyro_bias(self) -> FloatArray:
-        return self.filter.b.copy()
+        """Effective gyro bias at the last sample's rate, b̂ + k̂ u_z (rad/s, body)."""
+        return self.filter.rate_error(self._rate)
+
+    @property
+    def spin_rate_coefficient(self) -> FloatArray:
+        """k̂: gyro rate error per rad/s of body-z rate (scale factor + misalignment column), body."""
+        return self.filter.k.copy()
 
     @property
     def covariance(self) -> FloatArray:
-        """6×6 covariance of [δθ (rad, body), δb (rad/s)]."""
+        """6×6 covariance of [δθ (rad, body), effective bias error δb + u_z δk (rad/s)]."""
+        return self.filter.effective_bias_covariance(self._rate)
+
+    @property
+    def full_covariance(self) -> FloatArray:
+        """9×9 covariance of the filter state [δθ, δb, δk]."""
         return self.filter.P.copy()
 
     @property
@@ -248,11 +262,12 @@ class AttitudeEstimator:
             f.P.copy(),
             self._rate.copy(),
             self._rate_ns,
+            f.k.copy(),
         )
 
     def _restore(self, s: _Snapshot) -> None:
         self._initialised, self._t_ns = s.initialised, s.t_ns
-        self.filter.restore((s.q, s.b, s.P))
+        self.filter.restore((s.q, s.b, s.P, s.k))
         self._rate, self._rate_ns = s.rate.copy(), s.rate_ns
 
     def _submit(self, t_ns: int, kind: str, payload: tuple[Any, ...]) -> None:
@@ -348,9 +363,9 @@ class AttitudeEstimator:
 
     def _initialise(self, t_ns: int, q: FloatArray, sigma: FloatArray, new: bool) -> None:
         s = np.maximum(sigma, self.sigma_att0_floor)
-        P = np.diag(np.concatenate([s**2, np.full(3, self.sigma_b0**2)]))
+        P = np.diag(np.concatenate([s**2, np.full(3, self.sigma_b0**2), np.full(3, self.sigma_k0**2)]))
         b = self.b0 if self._bias_kept is None else self._bias_kept
-        self.filter.initialise(q, b, P)
+        self.filter.initialise(q, b, P, np.zeros(3) if self._k_kept is None else self._k_kept)
         self._initialised = True
         self._t_ns = t_ns
         if new:
@@ -367,7 +382,9 @@ class AttitudeEstimator:
             return  # returning tracker, not yet in agreement with the filter: not a divergence
         if self.monitors[kind].add(nis, ok) and self._pending_reset is None:
             self.reset_count += 1
-            self._bias_kept = self.filter.b.copy() if bool(self.params["reset_keeps_bias"]) else None
+            keep = bool(self.params["reset_keeps_bias"])
+            self._bias_kept = self.filter.b.copy() if keep else None
+            self._k_kept = self.filter.k.copy() if keep else None
             for m in self.monitors.values():
                 m.clear()
             self._pending_reset = t_ns

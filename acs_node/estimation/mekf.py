@@ -4,10 +4,13 @@ Conventions (ours, membrane_sil.quaternion): q = (x, y, z, w), Hamilton, active,
 v_eci = R(q) v_body. The text's Shuster quaternion is the conjugate of ours (`Q.from_shuster`); its
 attitude matrix A = R(q)^T (eci -> body).
 
-State: q̂ (body -> eci) and the gyro bias b̂ (rad/s, body). Error (6): δx = [δθ, δb] with
-    q = q̂ ⊗ exp(δθ)   (δθ: small rotation in body axes; = 2 δq13 of the text),   δb = b − b̂.
+State: q̂ (body -> eci), the gyro bias b̂ (rad/s, body) and the spin-rate coefficient k̂ (body, see
+`Mekf`). Error (9): δx = [δθ, δb, δk] with
+    q = q̂ ⊗ exp(δθ)   (δθ: small rotation in body axes; = 2 δq13 of the text),   δb = b − b̂,  δk = k − k̂.
 
-Gyro model (§5.2): u = ω + b + η_v,  ḃ = η_u,  E[η_v η_vᵀ] = σ_v² δ(t) I, E[η_u η_uᵀ] = σ_u² δ(t) I.
+Gyro model (§5.2 plus the scale-factor/misalignment column of the spin axis):
+    u = ω + b + k ω_z + η_v,  ḃ = η_u,  k̇ = 0,  E[η_v η_vᵀ] = σ_v² δ(t) I, E[η_u η_uᵀ] = σ_u² δ(t) I.
+The formulas below are the 6-state ones with ω̂ = u − b̂ − k̂ u_z; the k block adds Φ13 = u_z Φ12, H = [.., 0].
 
 Propagation over Δt with ω̂ = u − b̂ held over the interval (u = the interval-mean rate of the
 integrating gyro):  q̂ ← q̂ ⊗ exp(ω̂ Δt) (exact for a constant rate),
@@ -39,7 +42,7 @@ from membrane_sil import quaternion as Q
 
 FloatArray = NDArray[np.float64]
 I3 = np.eye(3)
-I6 = np.eye(6)
+N_STATE = 9  # [δθ, δb, δk]
 
 
 def skew(v: ArrayLike) -> FloatArray:
@@ -118,23 +121,36 @@ def transition(omega: FloatArray, dt: float, sigma_v: float, sigma_u: float) -> 
 
 
 class Mekf:
-    """The filter core: state, covariance, propagation and the two update types (no scheduling)."""
+    """The filter core: state, covariance, propagation and the two update types (no scheduling).
+
+    Spin-rate coefficient k (rad/s per rad/s, body): the gyro's scale factor and triad misalignment make
+    the rate error M ω (M ~ 1e-3); with ω dominated by the spin about body z, its varying part is k ω_z,
+    k = M[:, 2]. The filter subtracts b̂ + k̂ u_z (u_z: measured z rate of the interval), so
+    δω = −δb − u_z δk − η_v and Φ13 = u_z Φ12 (k constant: no process noise, Q13 = Q23 = Q33 = 0).
+    k is unobservable (merged with b) while ω_z is constant and learned when the spin rate changes;
+    without it a spin-rate change Δω_z is a bias change M Δω_z that the random walk σ_u cannot follow.
+    """
 
     def __init__(self, sigma_v: float, sigma_u: float) -> None:
         self.sigma_v = float(sigma_v)
         self.sigma_u = float(sigma_u)
         self.q = np.array([0.0, 0.0, 0.0, 1.0])
         self.b = np.zeros(3)
-        self.P = np.eye(6)
+        self.k = np.zeros(3)
+        self.P = np.eye(N_STATE)
         self.last_residual = np.zeros(3)
 
-    def initialise(self, q: ArrayLike, b: ArrayLike, P: ArrayLike) -> None:
+    def initialise(self, q: ArrayLike, b: ArrayLike, P: ArrayLike, k: ArrayLike | None = None) -> None:
+        """P: 9×9 [δθ, δb, δk] (a 6×6 P gets k = 0 with zero variance: the bias-only filter)."""
         self.q = Q.normalize(q)
         self.b = np.array(b, dtype=float)
-        self.P = np.array(P, dtype=float)
+        self.k = np.zeros(3) if k is None else np.array(k, dtype=float)
+        P6 = np.array(P, dtype=float)
+        self.P = np.zeros((N_STATE, N_STATE))
+        self.P[: P6.shape[0], : P6.shape[1]] = P6
 
     def reinitialise_attitude(self, q: ArrayLike, P_att: ArrayLike) -> None:
-        """New attitude and attitude covariance; bias and its covariance kept, cross terms dropped."""
+        """New attitude and attitude covariance; bias, k and their covariance kept, cross terms dropped."""
         self.q = Q.normalize(q)
         P = self.P.copy()
         P[0:3, :] = 0.0
@@ -142,20 +158,37 @@ class Mekf:
         P[0:3, 0:3] = np.asarray(P_att, dtype=float)
         self.P = 0.5 * (P + P.T)
 
-    def copy_state(self) -> tuple[FloatArray, FloatArray, FloatArray]:
-        return self.q.copy(), self.b.copy(), self.P.copy()
+    def rate_error(self, rate_meas: FloatArray) -> FloatArray:
+        """Effective gyro bias b̂ + k̂ u_z subtracted from a measured rate (rad/s)."""
+        return self.b + self.k * float(rate_meas[2])
 
-    def restore(self, state: tuple[FloatArray, FloatArray, FloatArray]) -> None:
+    def effective_bias_covariance(self, rate_meas: FloatArray) -> FloatArray:
+        """6×6 covariance of [δθ, δb + u_z δk] (the bias-only interface) at the measured rate."""
+        J = np.zeros((6, N_STATE))
+        J[0:6, 0:6] = np.eye(6)
+        J[3:6, 6:9] = float(rate_meas[2]) * I3
+        return J @ self.P @ J.T
+
+    def copy_state(self) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        return self.q.copy(), self.b.copy(), self.P.copy(), self.k.copy()
+
+    def restore(self, state: tuple[FloatArray, ...]) -> None:
         self.q, self.b, self.P = state[0].copy(), state[1].copy(), state[2].copy()
+        self.k = state[3].copy() if len(state) > 3 else np.zeros(3)
 
     def propagate(self, rate_meas: FloatArray, dt: float) -> None:
         """Advance by dt (s) with the measured (interval-mean) gyro rate."""
         if dt <= 0.0:
             return
-        omega = rate_meas - self.b
+        omega = rate_meas - self.rate_error(rate_meas)
         self.q = quat_mul(self.q, quat_exp(omega * dt))
         self.q /= math.sqrt(float(self.q @ self.q))
-        phi, qd = transition(omega, dt, self.sigma_v, self.sigma_u)
+        phi6, qd6 = transition(omega, dt, self.sigma_v, self.sigma_u)
+        phi = np.eye(N_STATE)
+        phi[0:6, 0:6] = phi6
+        phi[0:3, 6:9] = float(rate_meas[2]) * phi6[0:3, 3:6]
+        qd = np.zeros((N_STATE, N_STATE))
+        qd[0:6, 0:6] = qd6
         p = phi @ self.P @ phi.T + qd
         self.P = 0.5 * (p + p.T)
 
@@ -172,13 +205,14 @@ class Mekf:
             return nis, False
         K = np.linalg.solve(S, PHt.T).T  # P Hᵀ S⁻¹ (S symmetric)
         dx = K @ r
-        IKH = I6 - K @ H
+        IKH = np.eye(N_STATE) - K @ H
         p = IKH @ self.P @ IKH.T + K @ R @ K.T
         dth = dx[0:3]
         self.q = quat_mul(self.q, quat_exp(dth))
         self.q /= math.sqrt(float(self.q @ self.q))
         self.b = self.b + dx[3:6]
-        T = np.eye(6)
+        self.k = self.k + dx[6:9]
+        T = np.eye(N_STATE)
         T[0:3, 0:3] -= 0.5 * skew(dth)
         p = T @ p @ T.T
         self.P = 0.5 * (p + p.T)
@@ -189,7 +223,7 @@ class Mekf:
         The residual (body axes, before the update) is kept in `last_residual`."""
         r = quat_log(quat_mul(np.array([-self.q[0], -self.q[1], -self.q[2], self.q[3]]), q_meas))
         self.last_residual = r
-        H = np.zeros((3, 6))
+        H = np.zeros((3, N_STATE))
         H[0:3, 0:3] = I3
         return self._update(r, H, np.diag(np.asarray(sigma_body, dtype=float) ** 2), gate)
 
@@ -201,6 +235,6 @@ class Mekf:
     ) -> tuple[float, bool]:
         """Body-frame measurement of a known eci vector (any magnitude), isotropic 1σ."""
         bh = self.predicted_body(v_eci)
-        H = np.zeros((3, 6))
+        H = np.zeros((3, N_STATE))
         H[0:3, 0:3] = skew(bh)
         return self._update(b_meas - bh, H, sigma * sigma * I3, gate)

@@ -39,6 +39,11 @@ acs_node:
       initial_bias_radps: [0.0, 0.0, 0.0]    # rad/s bias estimate at (re)initialisation [choice]
       initial_bias_sigma_radps: 2.0e-04      # rad/s 1-sigma prior [choice]: 10 deg/hr turn-on [AN] plus the
                                              # 1 mrad triad misalignment x 0.1 rad/s spin (1e-4, seen as bias)
+      gyro_spin_coefficient_sigma: 1.5e-03   # rad/s per rad/s, 1-sigma prior of each element of k, the gyro
+                                             # rate error per unit body-z rate (triad misalignment + z scale
+                                             # factor: the spin column of the error matrix) [SN: ~1 mrad
+                                             # misalignment, 100 ppm scale factor, rounded up]; learned when
+                                             # the spin rate changes; 0 = bias-only filter (the 6-state MEKF)
       initial_attitude_sigma_floor_rad: 1.0e-04  # rad lower bound on the initial attitude 1-sigma (the first
                                              # star-tracker quaternion's claimed sigma is used above it) [choice]
       star_tracker_sigma_scale: 1.0          # multiplier on the tracker's claimed sigma (smear included) [SN]
