@@ -8,6 +8,7 @@ import argparse
 import csv
 import json
 import os
+import shutil
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -34,6 +35,7 @@ COLUMNS = (
     "spin_rate_final_radps",
     "real_time_factor",
     "lockstep_misses",
+    "attempts",
 )
 
 
@@ -88,10 +90,21 @@ def main(argv: list[str] | None = None) -> int:
         ]
         for s in sets:
             cmd += ["--set", s]
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        summary = (
-            json.loads((run_dir / "summary.json").read_text()) if (run_dir / "summary.json").exists() else {}
-        )
+        attempts = 0
+        while True:
+            attempts += 1
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            summary = (
+                json.loads((run_dir / "summary.json").read_text())
+                if (run_dir / "summary.json").exists()
+                else {}
+            )
+            # A graph that never made its first step (start-up handshake timed out: several graphs
+            # starting at once on a loaded machine) has produced nothing: start it once more.
+            if attempts >= 2 or p.returncode == 0 or float(summary.get("sim_duration_s", 0.0) or 0.0) > 0.0:
+                break
+            print(f"  seed {seed}: did not start ({summary.get('exit_status')}); retrying once", flush=True)
+            shutil.move(str(run_dir), str(run_dir.with_name(run_dir.name + "_not_started")))
         scn = load_scenario(args.scenario, sets)
         row = {k: summary.get(k) for k in COLUMNS}
         row |= {
@@ -100,6 +113,7 @@ def main(argv: list[str] | None = None) -> int:
             "transverse_rate_radps": scn.data["initial"]["transverse_rate_radps"],
         }
         row["exit_status"] = summary.get("exit_status", f"sil run exit {p.returncode}")
+        row["attempts"] = attempts
         print(
             f"  seed {seed}: {row['exit_status']}, final error {row['pointing_error_final_deg']}", flush=True
         )

@@ -1,41 +1,79 @@
-"""Acceptance through the whole graph (issue 4/6): the sensors and the filter in the loop, the
-thesis plant, realistic actuator limits. Long: gated by MEMBRANE_SIL_SLOW=1 until the graph runs
-fast enough for CI (the 4000 s maneuver takes about 12 min at the present ~5x real time).
+"""Acceptance through the whole graph (issues 4 and 6): every node process in lockstep, the sensor
+models and the MEKF in the loop, the membrane plant (default formulation, docs/plant.md §10),
+realistic actuator limits (1000 A m^2, 5 A). Each test is one `sil run` (or one campaign) of a
+scenario file; the metrics come from the recorded truth (summary.json). Long: ~4-8 min each on
+this 2-core machine; they are collected first and `make test` schedules one test at a time
+(--maxschedchunk 1), so the two longest start on different workers (file order matters).
 """
 
 from __future__ import annotations
 
-import os
+import json
+import subprocess
 from pathlib import Path
 
 import pytest
 
-from tests.integration.helpers import ROOT, sil_run
+from tests.integration.helpers import ROOT, sil_command, sil_run
 
-pytestmark = [
-    pytest.mark.ros,
-    pytest.mark.slow,
-    pytest.mark.skipif(
-        os.environ.get("MEMBRANE_SIL_SLOW") != "1", reason="long runs: set MEMBRANE_SIL_SLOW=1"
-    ),
-]
+pytestmark = [pytest.mark.ros, pytest.mark.acceptance]
+
+SCENARIOS = ROOT / "scenarios"
+CORNER_BOUND_M = 0.015 * 15.0  # 1.5 % of the membrane size (issue 4)
 
 
+@pytest.mark.timeout(3000)
+def test_nominal_equatorial_keeps_nadir_over_one_orbit(tmp_path: Path, ros_domain: int) -> None:
+    rc, output, s = sil_run(
+        tmp_path / "n", ros_domain, scenario=SCENARIOS / "earth_pointing_eq.yaml", timeout=2400
+    )
+    assert rc == 0, output
+    assert s["pointing_error_max_deg"] < 0.5  # thesis 0.371 deg (feed-forward only)
+    assert s["corner_displacement_max_m"] < CORNER_BOUND_M
+    assert s["final_mode"] == "NOMINAL" and s["fdir_events"] == 0  # the noon blind spell is ridden through
+    assert s["lockstep_misses"] == 0
+
+
+@pytest.mark.timeout(2400)
+def test_safe_detumble_monte_carlo(tmp_path: Path) -> None:
+    """SAFE from a tumble, as a Monte Carlo smoke run: 5 seeds (sensor noise) with dispersed initial
+    transverse rate (1 sigma 3e-3 rad/s on the scenario's 0.011 rad/s) and tilt (1 sigma 2 deg); every run
+    must damp the transverse rate below 1 % of the spin within 400 s and keep the spin rate."""
+    out = tmp_path / "mc"
+    cmd = sil_command(
+        "campaign",
+        str(SCENARIOS / "safe_detumble.yaml"),
+        "--seeds",
+        "5",
+        "--out",
+        str(out),
+        "--jobs",
+        "2",
+        "--tilt-sigma-deg",
+        "2.0",
+        "--rate-sigma-radps",
+        "3e-3",
+        "--set",
+        "duration_s=400",
+    )
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=1800, cwd=ROOT)
+    assert p.returncode == 0, p.stdout + p.stderr
+    rows = json.loads((out / "campaign.json").read_text())
+    assert len(rows) == 5 and len({r["transverse_rate_radps"][0] for r in rows}) == 5  # dispersed
+    for r in rows:
+        assert r["exit_status"] == "completed", r
+        assert r["transverse_rate_final_radps"] < 1e-3, r  # from ~0.011 rad/s
+        assert abs(r["spin_rate_final_radps"] - 0.1) < 1e-3, r
+        assert r["fdir_events"] == 0 and r["lockstep_misses"] == 0, r
+
+
+@pytest.mark.timeout(2400)
 def test_maneuver_from_10deg_converges(tmp_path: Path, ros_domain: int) -> None:
     rc, output, s = sil_run(
-        tmp_path / "m", ros_domain, scenario=ROOT / "scenarios" / "maneuver_10deg.yaml", timeout=3600
+        tmp_path / "m", ros_domain, scenario=SCENARIOS / "maneuver_10deg.yaml", timeout=1800
     )
     assert rc == 0, output
     assert s["pointing_error_final_deg"] < 0.1
     assert s["convergence_time_s"] is not None and s["convergence_time_s"] <= 4000.0
-    assert s["corner_displacement_max_m"] < 0.015 * 15.0
-    assert s["lockstep_misses"] == 0
-
-
-def test_nominal_equatorial_keeps_nadir_over_one_orbit(tmp_path: Path, ros_domain: int) -> None:
-    rc, output, s = sil_run(
-        tmp_path / "n", ros_domain, scenario=ROOT / "scenarios" / "earth_pointing_eq.yaml", timeout=5400
-    )
-    assert rc == 0, output
-    assert s["pointing_error_max_deg"] < 0.5
-    assert s["corner_displacement_max_m"] < 0.015 * 15.0
+    assert s["corner_displacement_max_m"] < CORNER_BOUND_M
+    assert s["lockstep_misses"] == 0 and s["fdir_events"] == 0
