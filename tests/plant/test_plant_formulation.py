@@ -130,3 +130,15 @@ def test_case3_envelopes_spectra_maxima_600s() -> None:
     fr = dominant_frequencies_hz(ref["t"], ref["corner"], 1)[0]
     ff_ = dominant_frequencies_hz(fast["t"], fast["corner"], 1)[0]
     assert abs(fr - ff_) <= 2.0 / 600.0  # within two frequency bins
+
+
+@pytest.mark.slow
+def test_case2_hub_driven_corner_is_over_predicted_within_the_stated_bound() -> None:
+    """Table 4-5 Case 2 (m_bx = 200 A m^2, no current): the MTQ drives the membrane through the hub.
+    Known weak case of scaled_inplane (docs/plant.md sec. 11): measured over 600 s, corner max 0.0325 m
+    (reference) vs 0.0505 m (s = 25); the tilt agrees. The test pins that the over-prediction stays
+    one-sided and below a factor 1.8 (a regression beyond it, or a sign change, fails)."""
+    ref, fast = _pair(600.0, mtq=(200.0, 0.0, 0.0))
+    ratio = np.max(np.abs(fast["corner"])) / np.max(np.abs(ref["corner"]))
+    assert 1.0 < ratio < 1.8
+    assert abs(np.max(fast["tilt"]) - np.max(ref["tilt"])) < 0.1  # deg, of a 10 deg tilt
