@@ -5,7 +5,9 @@ condition has cleared, so a persistent fault is one event, not one per step.
 
 - rate:           |omega| above `max_rate_radps`
 - gyro_silent:    no gyro sample for `sensor_timeout_s`
-- star_tracker:   no valid star-tracker solution for `star_tracker_timeout_s` (after the first one)
+- star_tracker:   no valid star-tracker solution and no reported exclusion (Sun/Earth cone, capture rate,
+                  re-acquisition: StarTrackerAttitude.status) for `star_tracker_timeout_s` (after the
+                  first solution): a tracker that says why it has no solution is not lost
 - mtq:            MTQ telemetry differs from the command in force by more than
                   `mtq_residual_am2` + `mtq_residual_fraction` |command| on an axis for
                   `mtq_residual_samples` consecutive samples (a stuck or dead coil)
@@ -76,7 +78,7 @@ class Fdir:
             self._edge(
                 "star_tracker",
                 star_age > float(p["star_tracker_timeout_s"]),
-                f"star tracker lost: no valid solution for {star_age:.0f} s",
+                f"star tracker lost: no solution and no reported exclusion for {star_age:.0f} s",
                 events,
             )
         if mtq_telemetry:

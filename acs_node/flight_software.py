@@ -49,6 +49,9 @@ class SensorFrame:
     step: int
     gyro: list[tuple[int, FloatArray]] = field(default_factory=list)
     star_tracker: list[tuple[int, FloatArray, bool, FloatArray]] = field(default_factory=list)
+    # stamps of star-tracker samples without a solution for a reason the tracker reports as nominal
+    # (Sun/Earth exclusion, capture rate, re-acquisition): predictable outages, not a lost sensor
+    star_tracker_explained: list[int] = field(default_factory=list)
     magnetometer: list[tuple[int, FloatArray]] = field(default_factory=list)
     gps: list[tuple[int, FloatArray, FloatArray, bool]] = field(default_factory=list)
     membrane_camera: list[tuple[int, FloatArray, FloatArray, bool]] = field(default_factory=list)
@@ -192,7 +195,7 @@ class FlightSoftware:
             frame.time_ns,
             rate,
             [t for t, _ in frame.gyro],
-            [t for t, _, ok, _ in frame.star_tracker if ok],
+            [t for t, _, ok, _ in frame.star_tracker if ok] + frame.star_tracker_explained,
             [m for _, m in frame.mtq_telemetry],
             self.mtq_in_force,
             estimator_diverged=bool(est.diverged),

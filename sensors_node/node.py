@@ -99,6 +99,7 @@ class SensorsNode:
             msg.header.frame_id = "eci"
             _quat(msg.orientation, v["orientation"])
             msg.valid = bool(v["valid"])
+            msg.status = int(v["status"])
             _vec(msg.sigma, v["sigma"])
         elif m.sensor == "magnetometer":
             msg.header.frame_id = "body"

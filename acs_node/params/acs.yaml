@@ -21,9 +21,11 @@ acs_node:
     fdir:
       max_rate_radps: 0.5         # body rate magnitude beyond which the ACS goes to SAFE
       sensor_timeout_s: 5.0       # no gyro sample for this long -> SAFE
-      star_tracker_timeout_s: 1200.0  # no valid star-tracker solution this long -> SAFE (longer than
-                                  # the 600 s outage the filter must ride through, and than the
-                                  # ~1050 s per orbit the zenith tracker is Sun-blinded at i = 0)
+      star_tracker_timeout_s: 1200.0  # s with neither a valid star-tracker solution nor a reported
+                                  # exclusion (StarTrackerAttitude.status: Sun/Earth cone, capture rate,
+                                  # re-acquisition) -> SAFE; longer than the 600 s silent outage the
+                                  # filter must ride through. Predicted blinding (~1050 s per orbit at
+                                  # i = 0, longer at i = 10 deg off nadir) does not count.
       mtq_residual_am2: 50.0      # MTQ telemetry vs command: absolute tolerance, A m^2 ...
       mtq_residual_fraction: 0.1  # ... plus this fraction of |command|
       mtq_residual_samples: 5     # consecutive samples beyond tolerance -> actuator fault

@@ -131,3 +131,16 @@ def test_membrane_camera_tracking_window(params: dict) -> None:
     assert m.value["valid"] is False
     k = list(m.value["indices"]).index(120)
     assert math.isclose(m.value["displacement"][k, 2], 1.0)
+
+
+def test_star_tracker_status_says_why_there_is_no_solution(params: dict) -> None:
+    """StarTrackerAttitude.status: 0 ok, 1 Sun, 2 Earth, 3 rate, 4 acquiring, 5 no output (off)."""
+    from sensors_node.models.star_tracker import STATUS_ACQUIRING, STATUS_OK, STATUS_RATE, STATUS_SUN
+
+    params["star_tracker"]["boresight_body"] = [0.0, 0.0, 1.0]
+    st = StarTrackerModel(params["star_tracker"], rng(1))
+    status = [m.value["status"] for m in samples(st, 6, 0.25)]
+    assert status == [STATUS_ACQUIRING] * 4 + [STATUS_OK] * 2
+    st = StarTrackerModel(params["star_tracker"], rng(1))
+    assert st.sample(truth(0.0, sun=[0.0, 0.1, 1.0])).value["status"] == STATUS_SUN
+    assert st.sample(truth(0.25, w=[0.0, 0.3, 0.0])).value["status"] == STATUS_RATE

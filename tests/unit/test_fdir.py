@@ -30,7 +30,7 @@ def test_star_tracker_loss_and_rate() -> None:
     cmd = np.zeros(3)
     step(f, 0, [], cmd)
     events = [e for k in range(1, 20) for e in step(f, k, [], cmd, star=False)]
-    assert events == ["star tracker lost: no valid solution for 1 s"]
+    assert events == ["star tracker lost: no solution and no reported exclusion for 1 s"]
     fast = f.check(2_000_000_000, np.array([0.0, 0.6, 0.0]), [2_000_000_000], [], [], cmd, False)
     assert any("body rate 0.600" in e for e in fast)
 
@@ -53,3 +53,38 @@ def test_actuator_fault_timeline() -> None:
     ):
         with pytest.raises(ActuatorFaultError, match=fragment):
             parse_actuator_faults(bad)
+
+
+def test_a_reported_exclusion_is_not_a_lost_star_tracker() -> None:
+    """Sun/Earth exclusion, capture rate, re-acquisition (StarTrackerAttitude.status): the tracker says
+    why it has no solution; only silence (NO_OUTPUT: off, failed) ages toward the timeout."""
+    f = Fdir(FDIR | {"star_tracker_timeout_s": 1.0})
+    cmd = np.zeros(3)
+    step(f, 0, [], cmd)
+    explained = [
+        e for k in range(1, 40) for e in step(f, k, [], cmd, star=True)
+    ]  # stamps of excluded samples
+    assert explained == []
+    silent = [e for k in range(40, 60) for e in step(f, k, [], cmd, star=False)]
+    assert silent == ["star tracker lost: no solution and no reported exclusion for 1 s"]
+
+
+def test_star_tracker_status_from_the_message() -> None:
+    from membrane_sil_interfaces.msg import StarTrackerAttitude
+
+    from acs_node.flight_software import SensorFrame
+    from acs_node.inputs import _append
+
+    frame = SensorFrame(time_ns=0, step=0)
+    for status in (
+        StarTrackerAttitude.STATUS_SUN_EXCLUSION,
+        StarTrackerAttitude.STATUS_NO_OUTPUT,
+        StarTrackerAttitude.STATUS_ACQUIRING,
+    ):
+        m = StarTrackerAttitude(valid=False, status=status)
+        m.header.stamp.nanosec = status
+        _append(frame, "/sensors/star_tracker", m)
+    assert frame.star_tracker_explained == [
+        StarTrackerAttitude.STATUS_SUN_EXCLUSION,
+        StarTrackerAttitude.STATUS_ACQUIRING,
+    ]
