@@ -28,7 +28,7 @@ from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
 
 NODE_MODULES = {SIM: "sim_node", SENSORS: "sensors_node", ACS: "acs_node", GROUND: "ground_node"}  # python -m
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
-STOP_GRACE_S = 10.0
+STOP_GRACE_S = 20.0  # wall s between SIGINT and SIGKILL (sim_node's final acks take up to 5 s + linger)
 
 
 @dataclass

@@ -29,6 +29,7 @@ from sim_node.plant_interface import PlantStateError, PlantTruth
 from sim_node.stepper import Stepper
 
 EXIT_OK, EXIT_STARTUP, EXIT_PLANT = 0, 2, 3
+ACK_BUDGET_S = 5.0  # wall s for the final samples to be acknowledged by every reader
 
 
 def _vec(v: Any, a: Any) -> None:
@@ -295,8 +296,11 @@ class SimNode:
             self.log.error(f"plant state error, stopping the run: {e}")
             rc = EXIT_PLANT
         self.publish_diagnostics(final=True)
+        # the last samples reach the recorder: one 5 s budget for all publishers (not 5 s each, which
+        # under load outlasted the runner's stop grace and got the node SIGKILLed)
+        deadline = time.monotonic() + ACK_BUDGET_S
         for pub in self.endpoints.pubs.values():
-            pub.wait_for_all_acked(Duration(seconds=5.0))
+            pub.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
         # Under `sil run` the runner stops the graph once it has the final diagnostics; exiting
         # right after publishing could drop the last samples still in flight to the recorder.
         linger_s = 1.0 if self.exit_on_completion else 1e9
