@@ -55,7 +55,16 @@ def graph_environment(domain_id: int, base: Mapping[str, str] | None = None) -> 
     env["PYTHONUNBUFFERED"] = "1"
     for var in _PROFILE_VARS:
         env[var] = str(FASTDDS_PROFILE)
+    # Bit-for-bit determinism: a multi-threaded BLAS sums in an order that depends on its thread
+    # count, which depends on the cores the process may use (lockstep.cpu_affinity pins the chain to
+    # one). Seen: the plant's equilibrium (numpy/LAPACK) differed in the last bits between a pinned
+    # and an unpinned run. One BLAS thread everywhere makes the numbers independent of placement.
+    for var in _BLAS_THREAD_VARS:
+        env[var] = "1"
     return env
+
+
+_BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
 class _RotatingDomains:
