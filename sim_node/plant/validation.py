@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 
 from membrane_sil import quaternion as quat
 from sim_node.plant.membrane_plant import MembranePlant
+from sim_node.plant.parameters import load_parameters
 from sim_node.plant_interface import ActuatorInput
 
 FloatArray = NDArray[np.float64]
@@ -379,7 +380,7 @@ def quasi_static_corner_m(params: Any, tilt_deg: float) -> float:
 
 def rows_gravity(formulation: str, duration_s: float) -> list[Row]:
     h = simulate(formulation, duration_s)
-    params = MembranePlant.from_yaml().params
+    params = load_parameters()  # only the parameters: no plant (equilibrium, compile) to build
     kin = kinematic_dalpha3_deg(10.0)
     z_qs = quasi_static_corner_m(params, 10.0)
     a1m = float(np.max(np.abs(h["alpha"][:, 0])))

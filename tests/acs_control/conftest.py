@@ -7,6 +7,8 @@ from pathlib import Path
 
 import pytest
 
+from acs_node.control.membrane_model import MembraneModel
+
 _HERE = Path(__file__).resolve().parent
 
 
@@ -17,3 +19,9 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     for item in items:
         if "slow" in item.keywords and _HERE in Path(str(item.path)).resolve().parents:
             item.add_marker(skip)
+
+
+@pytest.fixture(scope="module")
+def model() -> MembraneModel:
+    """The flight software's linear membrane model from the plant parameter file."""
+    return MembraneModel.from_yaml()

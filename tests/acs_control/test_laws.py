@@ -13,36 +13,23 @@ from acs_node.control.pseudo_inverse_pid import PidGains, PseudoInversePID
 from acs_node.control.safe import SafeController, SafeGains
 from membrane_sil import membrane_layout
 from membrane_sil import quaternion as Q
-
-MU = 6.67e-11 * 5.97e24
-A = 7.371e6
-
-
-@pytest.fixture(scope="module")
-def model() -> MembraneModel:
-    return MembraneModel.from_yaml()
-
-
-def _orbit(inc_deg: float) -> tuple[np.ndarray, np.ndarray]:
-    i = np.radians(inc_deg)
-    v = np.sqrt(MU / A)
-    return np.array([A, 0.0, 0.0]), v * np.array([0.0, np.cos(i), np.sin(i)])
+from tests.acs_control.orbits import circular_orbit
 
 
 def test_feedforward_constants_from_our_geometry(model: MembraneModel) -> None:
-    ff = EarthPointingFeedForward(model).compute(*_orbit(0.0))
+    ff = EarthPointingFeedForward(model).compute(*circular_orbit(0.0))
     assert ff.mtq_z_am2 == pytest.approx(488.2, abs=0.5)  # thesis 488
     assert ff.current_a == pytest.approx(2.19, abs=0.01)  # thesis 2.42 (other wire layout)
     assert ff.n_o == pytest.approx(9.971e-4, rel=1e-3)
     assert ff.b0_t == pytest.approx(1.928e-5, rel=1e-3)
-    ff10 = EarthPointingFeedForward(model).compute(*_orbit(10.0))
+    ff10 = EarthPointingFeedForward(model).compute(*circular_orbit(10.0))
     assert ff10.mtq_z_am2 == pytest.approx(488.2 / np.cos(np.radians(10.0)), abs=0.5)
 
 
 def test_feedforward_sign_follows_dipole_sign() -> None:
     m = MembraneModel.from_yaml()
     m.params["field"] = dict(m.params["field"], dipole_sign="physical")
-    ff = EarthPointingFeedForward(m).compute(*_orbit(0.0))
+    ff = EarthPointingFeedForward(m).compute(*circular_orbit(0.0))
     assert ff.mtq_z_am2 < 0 and ff.current_a < 0
 
 

@@ -16,20 +16,7 @@ from acs_node.control.feedforward import EarthPointingFeedForward, vibration_fre
 from acs_node.control.membrane_model import MembraneModel
 from membrane_sil import membrane_layout
 from tests.acs_control.closed_loop_check import run
-
-MU = 6.67e-11 * 5.97e24
-A = 7.371e6
-
-
-@pytest.fixture(scope="module")
-def model() -> MembraneModel:
-    return MembraneModel.from_yaml()
-
-
-def _orbit(inc_deg: float) -> tuple[np.ndarray, np.ndarray]:
-    i = np.radians(inc_deg)
-    v = np.sqrt(MU / A)
-    return np.array([A, 0.0, 0.0]), v * np.array([0.0, np.cos(i), np.sin(i)])
+from tests.acs_control.orbits import circular_orbit
 
 
 def test_precession_load_torque_is_minus_hdot(model: MembraneModel) -> None:
@@ -54,7 +41,7 @@ def test_vibration_free_split_from_linear_model(model: MembraneModel) -> None:
 @pytest.mark.parametrize("inc_deg", [0.0, 10.0])
 def test_split_keeps_the_feedforward_torque(model: MembraneModel, inc_deg: float) -> None:
     """Any κ keeps m_bz + A_w I (the total torque of (5-9)+(5-10)); κ < 1 moves torque to the MTQ."""
-    r, v = _orbit(inc_deg)
+    r, v = circular_orbit(inc_deg)
     th = EarthPointingFeedForward(model).compute(r, v)
     vf = EarthPointingFeedForward(model, loop_share=0.875).compute(r, v)
     a_w = model.total_loop_area_m2
@@ -66,7 +53,7 @@ def test_split_keeps_the_feedforward_torque(model: MembraneModel, inc_deg: float
 def test_nominal_default_is_vibration_free() -> None:
     ctl = Controllers(load_control_params())
     assert ctl.split is not None and ctl.ff.loop_share == pytest.approx(ctl.split.loop_share)
-    r, v = _orbit(0.0)
+    r, v = circular_orbit(0.0)
     b = np.array([0.0, 0.0, 0.0])
     q = np.array([0.0, 0.0, 0.0, 1.0])
     m, cur, sat, diag = ctl.nominal(q, np.array([0.0, 0.0, 0.1]), b, r, v, None, None, 0.0)

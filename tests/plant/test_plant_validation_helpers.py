@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from sim_node.plant.membrane_plant import MembranePlant
+from sim_node.plant.parameters import load_parameters
 from sim_node.plant.validation import kinematic_dalpha3_deg, quasi_static_corner_m
 
 
@@ -16,6 +16,6 @@ def test_kinematic_3_1_2_coupling_is_a_quarter_tilt_squared(tilt_deg: float) -> 
 
 
 def test_quasi_static_corner_deflection_scale() -> None:
-    params = MembranePlant.from_yaml().params
+    params = load_parameters()
     z = quasi_static_corner_m(params, 10.0)
     assert 4e-4 < z < 7e-4  # 3 n^2 rho sin cos / w^2 at 1000 km, 10.6 m, 0.1 rad/s
