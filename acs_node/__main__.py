@@ -5,6 +5,6 @@ from membrane_sil import early_signals
 early_signals.install()
 
 from acs_node.node import main  # noqa: E402
-from membrane_sil.profiling import run_main  # noqa: E402  (after the handlers)
+from membrane_sil import rosnode  # noqa: E402  (after the handlers)
 
-raise SystemExit(run_main("acs_node", main))
+rosnode.process_main("acs_node", main)

@@ -179,12 +179,14 @@ class GroundNode:
 def main(argv: list[str] | None = None) -> int:
     stop, _ = rosnode.init(argv)
     node = rosnode.make_node(GROUND)
+    rc = 1
     try:
         with stop.exit_on_signal():  # nothing produced yet: a signal ends the process at once
             core = GroundNode(node, rosnode.node_parameters(node), stop)
-        return core.run()
+        rc = core.run()
     finally:
-        rosnode.shutdown(node)
+        rosnode.shutdown(node, rc)
+    return rc
 
 
 if __name__ == "__main__":

@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import contextlib
 import importlib
+import os
 import signal
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
-from typing import Any
+from typing import Any, NoReturn
 
 from membrane_sil import simtime
 from membrane_sil.params import unflatten
@@ -72,12 +74,15 @@ class StopFlag:
         self.stop = True
         self.signal = signum
         if self._immediate:
-            raise SystemExit(0)
+            # not an exception: one raised here can land inside rclpy (e.g. create_subscription),
+            # leave the node half-registered and make destroy_node fail (seen under load)
+            exit_process(0)
 
     @contextlib.contextmanager
     def exit_on_signal(self) -> Iterator[None]:
         """While a node builds its core (plant equilibrium and compilation take seconds under load),
-        a signal ends the process at once with status 0: nothing has been produced that could be lost."""
+        a signal ends the process at once with status 0: nothing has been produced that could be lost
+        (no DDS teardown either: the peers drop the participant at its lease expiry)."""
         if self.stop:
             raise SystemExit(0)
         self._immediate = True
@@ -232,9 +237,51 @@ def spin_until_stopped(executor: SingleThreadedExecutor, stop: StopFlag, poll_s:
         executor.spin_once(timeout_sec=poll_s)
 
 
-def shutdown(node: Node | None) -> None:
+TEARDOWN_WATCHDOG_S = 10.0
+
+
+def _teardown_stuck(rc: int) -> None:
+    sys.stderr.write(
+        f"DDS teardown did not finish within {TEARDOWN_WATCHDOG_S:.0f} s (Fast DDS participant "
+        "destruction racing the peers' departure); the node's work is done, exiting with its status\n"
+    )
+    exit_process(rc)
+
+
+def shutdown(node: Node | None, rc: int = 0) -> None:
+    """Destroy the node and the context. Fast DDS 2.14 can deadlock in participant destruction when
+    every peer leaves at the same instant (seen once in ~150 simultaneous SIGTERMs: the main thread
+    spinning in DomainParticipant::set_listener, a receive thread blocked in onWriterDiscovery); a
+    watchdog then ends the process with `rc` instead of hanging until SIGKILL."""
+    watchdog = threading.Timer(TEARDOWN_WATCHDOG_S, _teardown_stuck, args=(rc,))
+    watchdog.daemon = True
+    watchdog.start()
     try:
         if node is not None:
             node.destroy_node()
     finally:
         rclpy.try_shutdown()
+        watchdog.cancel()
+
+
+def exit_process(rc: int) -> NoReturn:
+    """End a node process once rclpy is shut down, skipping interpreter finalisation: the native
+    libraries' static destructors (Fast DDS factory, its threads) intermittently crash at exit when
+    the peers leave at the same time (SIGSEGV after faulthandler is gone, ~1 in 25 simultaneous
+    SIGTERMs of a 4-node graph under load). Everything the node owns is closed before this."""
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    os._exit(rc)
+
+
+def process_main(name: str, main: Callable[[], int]) -> NoReturn:
+    """`python -m <node>`: run main() (profiled when asked) and exit with its status via exit_process;
+    a SystemExit (a signal during construction) ends the same way."""
+    from membrane_sil.profiling import run_main
+
+    try:
+        rc = run_main(name, main)
+    except SystemExit as e:
+        rc = e.code if isinstance(e.code, int) else (0 if e.code is None else 1)
+    exit_process(rc)

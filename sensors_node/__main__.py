@@ -4,7 +4,7 @@ from membrane_sil import early_signals
 
 early_signals.install()
 
-from membrane_sil.profiling import run_main  # noqa: E402  (after the handlers)
+from membrane_sil import rosnode  # noqa: E402  (after the handlers)
 from sensors_node.node import main  # noqa: E402
 
-raise SystemExit(run_main("sensors_node", main))
+rosnode.process_main("sensors_node", main)

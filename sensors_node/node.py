@@ -166,12 +166,14 @@ class SensorsNode:
 def main(argv: list[str] | None = None) -> int:
     stop, _ = rosnode.init(argv)
     node = rosnode.make_node(SENSORS)
+    rc = 1
     try:
         with stop.exit_on_signal():  # nothing produced yet: a signal ends the process at once
             core = SensorsNode(node, rosnode.node_parameters(node), stop)
-        return core.run()
+        rc = core.run()
     finally:
-        rosnode.shutdown(node)
+        rosnode.shutdown(node, rc)
+    return rc
 
 
 if __name__ == "__main__":

@@ -317,7 +317,7 @@ def main(argv: list[str] | None = None) -> int:
             sim = SimNode(node, rosnode.node_parameters(node), stop)
         rc = sim.run()
     finally:
-        rosnode.shutdown(node)
+        rosnode.shutdown(node, rc)
     return rc
 
 
