@@ -7,6 +7,8 @@ Saturation strategies:
   bound, re-solve the remaining ones for the residual force, repeat (graceful degradation);
 * "scale": scale the unconstrained solution down uniformly so that all bounds hold (keeps direction).
 An `offset` (e.g. the feed-forward) is added first; the bounds apply to offset + u.
+`row_weights` (optional, one per force row) make it a weighted least squares, min |W (F − A u)|: a row
+with a large weight (the spin hold, mode 4) is served first when the inputs cannot serve every row.
 """
 
 from __future__ import annotations
@@ -55,10 +57,17 @@ def clip_to_limits(u: ArrayLike, limits: ActuatorLimits) -> tuple[FloatArray, bo
 
 
 def allocate(
-    a: ArrayLike, force: ArrayLike, limits: ActuatorLimits, offset: ArrayLike | None = None
+    a: ArrayLike,
+    force: ArrayLike,
+    limits: ActuatorLimits,
+    offset: ArrayLike | None = None,
+    row_weights: ArrayLike | None = None,
 ) -> AllocationResult:
     A = np.asarray(a, dtype=float)
     F = np.asarray(force, dtype=float)
+    if row_weights is not None:  # weighted least squares; the residual below is the weighted one
+        w = np.asarray(row_weights, dtype=float)
+        A, F = A * w[:, None], F * w
     n = A.shape[1]
     off = np.zeros(n) if offset is None else np.asarray(offset, dtype=float)
     off, sat = clip_to_limits(off, limits)

@@ -25,7 +25,7 @@ from acs_node.control.feedforward import EarthPointingFeedForward, SplitAnalysis
 from acs_node.control.frames import orbit_elements
 from acs_node.control.membrane_model import MembraneModel
 from acs_node.control.modal_estimate import ModalEstimate, ModalEstimator
-from acs_node.control.pseudo_inverse_pid import PidGains, PseudoInversePID
+from acs_node.control.pseudo_inverse_pid import PidGains, PseudoInversePID, SpinHold
 from acs_node.control.safe import SafeController, SafeGains
 from membrane_sil import membrane_layout
 
@@ -36,7 +36,15 @@ DEFAULTS: dict[str, Any] = {
     "n_modes": 10,
     "current_mode": "common",
     "limits": {"mtq_dipole_am2": 1000.0, "loop_current_a": 5.0, "strategy": "resolve", "rcond": 1.0e-6},
-    "maneuver": {"gain_scale": 1.0, "kp": None, "kd": None, "ki": None},
+    "maneuver": {
+        "gain_scale": 1.0,
+        "kp": None,
+        "kd": None,
+        "ki": None,
+        "spin_hold_gain_per_s": 2.0e-3,
+        "spin_hold_weight": 10.0,
+        "spin_hold_band_radps": 5.0e-3,
+    },
     "nominal": {
         "gain_scale": 1.0,
         "kp": None,
@@ -46,6 +54,9 @@ DEFAULTS: dict[str, Any] = {
         "feedback": True,
         "feedforward_split": "vibration_free",
         "loop_share": None,
+        "spin_hold_gain_per_s": 2.0e-3,
+        "spin_hold_weight": 10.0,
+        "spin_hold_band_radps": 0.0,
     },
     "safe": {"law": "rate", "nutation_gain_per_s": 0.05, "spin_gain_per_s": 2.0e-3, "bdot_gain": 2.0e8},
     "estimator": {"camera_indices": None, "attitude_weight_m": 10.0, "rate_filter_s": 2.0},
@@ -78,6 +89,18 @@ def limits_from(cfg: dict[str, Any]) -> ActuatorLimits:
     )
 
 
+def _spin_hold(cfg: dict[str, Any]) -> SpinHold:
+    hold = SpinHold(
+        float(cfg["spin_hold_gain_per_s"]), float(cfg["spin_hold_weight"]), float(cfg["spin_hold_band_radps"])
+    )
+    if not (hold.gain_per_s >= 0 and hold.weight > 0 and hold.band_radps >= 0):
+        raise ValueError(
+            "control spin hold: spin_hold_gain_per_s and spin_hold_band_radps must be >= 0 and "
+            f"spin_hold_weight > 0, got {hold}"
+        )
+    return hold
+
+
 def _gains(cfg: dict[str, Any], n: int) -> PidGains:
     g = PidGains.thesis(n)
     for name in ("kp", "kd", "ki"):
@@ -99,8 +122,8 @@ class Controllers:
         self.n_loops = len(self.model.loops)
         mode = str(self.cfg["current_mode"])
         self.pid = {
-            "maneuver": PseudoInversePID(self.model, _gains(self.cfg["maneuver"], n), mode),
-            "nominal": PseudoInversePID(self.model, _gains(self.cfg["nominal"], n), mode),
+            m: PseudoInversePID(self.model, _gains(self.cfg[m], n), mode, _spin_hold(self.cfg[m]))
+            for m in ("maneuver", "nominal")
         }
         est = self.cfg["estimator"]
         idx = est["camera_indices"]

@@ -42,11 +42,42 @@ class PidGains:
         return cls(*table_5_1(n_modes))
 
 
+@dataclass(frozen=True)
+class SpinHold:
+    """Spin-rate hold on the rigid spin mode (mode 4, which Table 5-1 leaves at zero gain).
+
+    The mode is mass-normalised, z4 = sqrt(I_S) alpha_3, so the demand F4 = -k_s sqrt(I_S) e is the torque
+    -k_s I_S e with e = w_z - w_s beyond the tolerance `band_radps` (the SAFE law's spin term). Inside the
+    band the spin row is an ordinary row (no demand, weight 1: the thesis's allocation, which lets the
+    transverse demand borrow spin); beyond it the row weight ramps to `weight` over 0.2 band, so the
+    allocation serves the spin first."""
+
+    gain_per_s: float = 2.0e-3
+    weight: float = 10.0
+    band_radps: float = 0.0
+    mode: int = 3
+
+    def apply(self, force: FloatArray, z_dot: FloatArray, modal_per_radps: float) -> FloatArray:
+        """Sets force[mode] in place; returns the allocation row weights."""
+        err = float(z_dot[self.mode]) / modal_per_radps
+        excess = np.sign(err) * max(abs(err) - self.band_radps, 0.0)
+        force[self.mode] = -self.gain_per_s * excess * modal_per_radps
+        ramp = (
+            1.0
+            if self.band_radps <= 0
+            else min(max(abs(err) - self.band_radps, 0.0) / (0.2 * self.band_radps), 1.0)
+        )
+        w = np.ones(len(force))
+        w[self.mode] = 1.0 + (self.weight - 1.0) * ramp
+        return w
+
+
 @dataclass
 class PseudoInversePID:
     model: MembraneModel
     gains: PidGains
     current_mode: str = "common"  # "common" | "per_loop"
+    spin_hold: SpinHold | None = None  # None: Table 5-1 as published (mode 4 free)
     integral: FloatArray = field(default_factory=lambda: np.zeros(0))
     _t_prev: float | None = None
 
@@ -54,6 +85,8 @@ class PseudoInversePID:
         self.n_modes = len(self.gains.kp)
         self.mtq_map, self.loop_map = self.model.input_force_maps(self.n_modes)
         self.integral = np.zeros(self.n_modes)
+        # z4_dot per rad/s of spin about body z: 1 / (theta_3 component of the spin mode) = sqrt(I_S)
+        self.spin_modal_per_radps = 1.0 / float(self.model.Phi[2, 3]) if self.n_modes > 3 else 1.0
 
     def reset(self) -> None:
         self.integral[:] = 0.0
@@ -82,8 +115,11 @@ class PseudoInversePID:
         )
         dt = 0.0 if self._t_prev is None else max(0.0, time_s - self._t_prev)
         force = self.gains.kp * e - self.gains.kd * np.asarray(z_dot, float) + self.gains.ki * self.integral
+        weights = None
+        if self.spin_hold is not None and self.n_modes > self.spin_hold.mode:
+            weights = self.spin_hold.apply(force, np.asarray(z_dot, float), self.spin_modal_per_radps)
         A = self.input_matrix(b_body)
-        res = allocate(A, force, limits, offset)
+        res = allocate(A, force, limits, offset, weights)
         if not res.saturated:
             lim = self.gains.integral_limit
             self.integral = np.clip(self.integral + e * dt, -lim, lim)

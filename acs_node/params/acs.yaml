@@ -107,6 +107,10 @@ acs_node:
         kp: null
         kd: null
         ki: null
+        spin_hold_gain_per_s: 2.0e-3  # k_s on mode 4 (Table 5-1: 0): torque -k_s I_S (w_z - w_s - band)
+        spin_hold_weight: 10.0    # allocation weight of the spin row beyond the band (1 = like every mode)
+        spin_hold_band_radps: 5.0e-3  # inside +-5 % of w_s the spin is free: the transverse demand may
+                                  # borrow it (the thesis's allocation); docs/control.md, spin hold
       nominal:                    # §9.1 feed-forward + pseudo-inverse PID toward nadir
         gain_scale: 1.0
         kp: null
@@ -121,6 +125,10 @@ acs_node:
                                   # mass-distributed inertial load). vibration_free: kappa from the FSW's
                                   # linear model at start-up, minimising the forced out-of-plane response
                                   # of the camera nodes (kappa = 0.875: 550 A m^2 / 1.92 A; docs/control.md)
+        spin_hold_gain_per_s: 2.0e-3  # as SAFE's k_s; without it the least-squares allocation pumps the spin
+                                  # (i = 10 deg: 0.10 -> 0.25 rad/s in one orbit, docs/control.md)
+        spin_hold_weight: 10.0    # the spin row is served first when the 4 inputs cannot serve every mode
+        spin_hold_band_radps: 0.0 # no free band in NOMINAL
         loop_share: null          # kappa (dimensionless) fixed by hand: the loops' fraction of the membrane
                                   # share; overrides feedforward_split when set (null = from the split)
       safe:

@@ -1,7 +1,7 @@
 """Acceptance through the whole graph (issues 4 and 6): every node process in lockstep, the sensor
 models and the MEKF in the loop, the membrane plant (default formulation, docs/plant.md §10),
 realistic actuator limits (1000 A m^2, 5 A). Each test is one `sil run` (or one campaign) of a
-scenario file; the metrics come from the recorded truth (summary.json). Long: ~4-8 min each on
+scenario file; the metrics come from the recorded truth (summary.json). Long: ~4-7 min each on
 this 2-core machine; they are collected first and `make test` schedules one test at a time
 (--maxschedchunk 1), so the two longest start on different workers (file order matters).
 """
@@ -12,6 +12,7 @@ import json
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from tests.integration.helpers import ROOT, sil_command, sil_run
@@ -31,6 +32,27 @@ def test_nominal_equatorial_keeps_nadir_over_one_orbit(tmp_path: Path, ros_domai
     assert s["pointing_error_max_deg"] < 0.5  # thesis 0.371 deg (feed-forward only)
     assert s["corner_displacement_max_m"] < CORNER_BOUND_M
     assert s["final_mode"] == "NOMINAL" and s["fdir_events"] == 0  # the noon blind spell is ridden through
+    assert s["lockstep_misses"] == 0
+
+
+@pytest.mark.timeout(3000)
+def test_nominal_inclined_stays_within_the_magnetic_bound(tmp_path: Path, ros_domain: int) -> None:
+    """i = 10 deg over one orbit from the scenario's dawn start (u0 = 90 deg). No dipole makes torque
+    along B, and at i != 0 the precession torque has a component along B: the spin axis leaves nadir
+    cross-track by sin i cos i (sin u - sin u0), at most 2 sin i cos i = 19.7 deg from this start
+    (9.8 deg from a node start; thesis 14.0 deg, start phase not stated; docs/control.md). Bound: that
+    envelope + 5 %, with the spin held (0.1 rad/s within 1 %) and no saturation or FDIR event."""
+    rc, output, s = sil_run(
+        tmp_path / "n10", ros_domain, scenario=SCENARIOS / "earth_pointing_10deg.yaml", timeout=2400
+    )
+    assert rc == 0, output
+    i, u0 = np.radians(10.0), np.radians(90.0)
+    envelope_deg = float(np.degrees(np.sin(i) * np.cos(i) * (1.0 + abs(np.sin(u0)))))
+    assert s["pointing_error_max_deg"] < 1.05 * envelope_deg
+    assert abs(s["spin_rate_final_radps"] - 0.1) < 1e-3
+    assert s["corner_displacement_max_m"] < CORNER_BOUND_M
+    assert s["actuator_saturation_time_s"] == 0.0
+    assert s["final_mode"] == "NOMINAL" and s["fdir_events"] == 0
     assert s["lockstep_misses"] == 0
 
 
@@ -76,4 +98,5 @@ def test_maneuver_from_10deg_converges(tmp_path: Path, ros_domain: int) -> None:
     assert s["pointing_error_final_deg"] < 0.1
     assert s["convergence_time_s"] is not None and s["convergence_time_s"] <= 4000.0
     assert s["corner_displacement_max_m"] < CORNER_BOUND_M
+    assert abs(s["spin_rate_final_radps"] - 0.1) < 6e-3  # within the MANEUVER spin band (5 %) + margin
     assert s["lockstep_misses"] == 0 and s["fdir_events"] == 0

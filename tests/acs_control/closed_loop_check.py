@@ -159,7 +159,8 @@ def run(
             if verbose:
                 print(
                     f"t={tr.time_s:7.1f}s err={err:8.4f}deg corner={corner:.4f}m m={np.round(m, 1)} "
-                    f"I={cur[0]:+.3f}A sat={sat} wall={time.time() - t0:.0f}s",
+                    f"I={cur[0]:+.3f}A sat={sat} spin={tr.hub_angular_velocity_body[2]:.4f} "
+                    f"wall={time.time() - t0:.0f}s",
                     flush=True,
                 )
             next_log += log_every_s
@@ -185,7 +186,8 @@ def run(
         print(
             f"FINAL t={tr.time_s:.1f}s err={err:.4f}deg max_err={out.error_max_deg:.4f} "
             f"corner_max={out.corner_max_m:.4f}m mtq_max={out.mtq_max:.1f} I_max={out.current_max:.3f} "
-            f"sat_frac={out.saturated_fraction:.2f} wall={out.wall_s:.0f}s",
+            f"sat_frac={out.saturated_fraction:.2f} spin={tr.hub_angular_velocity_body[2]:.4f} "
+            f"wall={out.wall_s:.0f}s",
             flush=True,
         )
     _ = Q

@@ -59,6 +59,55 @@ def test_allocation_unlimited_is_pseudo_inverse_and_resolve_beats_scale() -> Non
     assert r.saturated and s.saturated and r.residual <= s.residual + 1e-9
 
 
+def test_weighted_allocation_serves_the_heavy_row_first() -> None:
+    """Overdetermined (7 rows, 4 inputs): a large row weight drives that row's residual toward 0."""
+    rng = np.random.default_rng(4)
+    for _ in range(50):
+        a = rng.normal(size=(7, 4))
+        f = rng.normal(size=7)
+        plain = allocate(a, f, ActuatorLimits(None, None))
+        w = np.ones(7)
+        w[3] = 30.0
+        heavy = allocate(a, f, ActuatorLimits(None, None), row_weights=w)
+        r_plain = abs(f[3] - a[3] @ plain.u)
+        r_heavy = abs(f[3] - a[3] @ heavy.u)
+        assert r_heavy <= r_plain + 1e-12
+        assert r_heavy < 0.05 * np.linalg.norm(f) + 1e-12
+
+
+def test_spin_hold_is_the_safe_spin_law_on_mode_4(model: MembraneModel) -> None:
+    """kd on the mass-normalised spin mode = k_s: the commanded torque about z is -k_s I_S (w_z - w_s)."""
+    from acs_node.control.controller import Controllers
+
+    ctl = Controllers()
+    pid = ctl.pid["nominal"]
+    assert pid.spin_hold is not None and pid.spin_hold.band_radps == 0.0
+    b = np.array([2.0e-5, 0.5e-5, 0.3e-5])
+    est = ctl.estimator.estimate(
+        np.array([0.0, 0.0, 0.0, 1.0]), np.array([0.0, 0.0, 0.095]), np.array([0.0, 0.0, 1.0]), None, 0.0
+    )
+    res, force = pid.step(est.z, est.z_dot, b, 0.0, ActuatorLimits(None, None))
+    tau_z = float(np.cross(res.u[:3], b)[2])
+    expected = -2.0e-3 * model.inertia_spin * (0.095 - model.spin_rate)
+    assert force[3] * np.sqrt(model.inertia_spin) == pytest.approx(expected, rel=0.02)
+    assert tau_z == pytest.approx(expected, rel=0.1)  # the weighted allocation serves the spin row
+    with pytest.raises(ValueError, match="spin hold"):
+        Controllers({"nominal": {"spin_hold_gain_per_s": -1.0}})
+    # MANEUVER: inside the +-5e-3 rad/s band the spin is free (no demand)
+    man = ctl.pid["maneuver"]
+    est_in = ctl.estimator.estimate(
+        np.array([0.0, 0.0, 0.0, 1.0]), np.array([0.0, 0.0, 0.104]), np.array([0.0, 0.0, 1.0]), None, 1.0
+    )
+    _, f_in = man.step(est_in.z, est_in.z_dot, b, 1.0, ActuatorLimits(None, None))
+    assert f_in[3] == 0.0
+    est_out = ctl.estimator.estimate(
+        np.array([0.0, 0.0, 0.0, 1.0]), np.array([0.0, 0.0, 0.09]), np.array([0.0, 0.0, 1.0]), None, 2.0
+    )
+    _, f_out = man.step(est_out.z, est_out.z_dot, b, 2.0, ActuatorLimits(None, None))
+    beyond = -2.0e-3 * model.inertia_spin * (0.09 - model.spin_rate + 5.0e-3)  # 0.005 rad/s beyond the band
+    assert f_out[3] * np.sqrt(model.inertia_spin) == pytest.approx(beyond, rel=0.02)
+
+
 def test_split_command() -> None:
     m, cur = split_command(np.array([1.0, 2.0, 3.0, 0.5]), 4)
     assert list(cur) == [0.5] * 4 and list(m) == [1.0, 2.0, 3.0]
