@@ -16,9 +16,9 @@ import numpy as np
 
 from acs_node.flight_software import SensorFrame
 from membrane_sil.commands import ModeRequest, request_from_message
+from membrane_sil.star_tracker_status import StarTrackerStatus, is_explained
 
 GPS_FIX = 1  # GpsSolution.FIX
-STAR_OK, STAR_NO_OUTPUT = 0, 5  # StarTrackerAttitude.STATUS_OK / STATUS_NO_OUTPUT
 
 
 def stamp_ns(header: Any) -> int:
@@ -43,8 +43,8 @@ def _append(frame: SensorFrame, topic: str, m: Any) -> None:
             (t, np.array([o.x, o.y, o.z, o.w], dtype=float), bool(m.valid), _v(m.sigma))
         )
         # bags recorded before the status word: an invalid sample counts as no output
-        status = int(getattr(m, "status", STAR_NO_OUTPUT))
-        if not m.valid and STAR_OK < status < STAR_NO_OUTPUT:
+        status = int(getattr(m, "status", StarTrackerStatus.NO_OUTPUT))
+        if not m.valid and is_explained(status):
             frame.star_tracker_explained.append(t)
     elif topic == "/sensors/magnetometer":
         frame.magnetometer.append((t, _v(m.magnetic_field)))

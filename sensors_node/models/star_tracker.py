@@ -36,6 +36,8 @@ from typing import Any
 import numpy as np
 
 from membrane_sil import quaternion as Q
+from membrane_sil.star_tracker_status import REASON_STATUS
+from membrane_sil.star_tracker_status import StarTrackerStatus as Status
 from sensors_node.models.base import FloatArray, SensorModel
 from sensors_node.models.errors import frame_from_boresight, quantize
 from sensors_node.types import TruthSample
@@ -106,31 +108,26 @@ class StarTrackerModel(SensorModel):
             self.ok_since_ns = t
         valid = self.ok_since_ns is not None and t - self.ok_since_ns >= self.acq_ns
         if not valid:
-            return self.invalid({"status": STATUS_OF_REASON[reason] if reason else STATUS_ACQUIRING})
+            return self.invalid({"status": int(REASON_STATUS[reason] if reason else Status.ACQUIRING)})
         return {
             "orientation": quantize(q, self.q),
             "valid": True,
             "sigma": np.sqrt(np.diag(cov)),
-            "status": STATUS_OK,
+            "status": int(Status.OK),
         }
 
     def invalid(self, value: dict[str, Any]) -> dict[str, Any]:
-        status = int(value.get("status", STATUS_NO_OUTPUT))
+        status = int(value.get("status", Status.NO_OUTPUT))
         return {
             "orientation": np.array([0.0, 0.0, 0.0, 1.0]),
             "valid": False,
             "sigma": np.full(3, math.pi),
-            "status": STATUS_NO_OUTPUT if status == STATUS_OK else status,
+            "status": int(Status.NO_OUTPUT) if status == Status.OK else status,
         }
 
     def offset(self, value: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]:
         dq = Q.from_rotation_vector(np.asarray(params["value"], dtype=float))
         return value | {"orientation": Q.multiply(value["orientation"], dq)}
-
-
-# StarTrackerAttitude.status (the message's constants)
-STATUS_OK, STATUS_SUN, STATUS_EARTH, STATUS_RATE, STATUS_ACQUIRING, STATUS_NO_OUTPUT = range(6)
-STATUS_OF_REASON = {"sun": STATUS_SUN, "earth": STATUS_EARTH, "rate": STATUS_RATE, "off": STATUS_NO_OUTPUT}
 
 
 def _angle(a: FloatArray, b: FloatArray) -> float:

@@ -135,7 +135,9 @@ def test_membrane_camera_tracking_window(params: dict) -> None:
 
 def test_star_tracker_status_says_why_there_is_no_solution(params: dict) -> None:
     """StarTrackerAttitude.status: 0 ok, 1 Sun, 2 Earth, 3 rate, 4 acquiring, 5 no output (off)."""
-    from sensors_node.models.star_tracker import STATUS_ACQUIRING, STATUS_OK, STATUS_RATE, STATUS_SUN
+    from membrane_sil.star_tracker_status import StarTrackerStatus as S
+
+    STATUS_ACQUIRING, STATUS_OK, STATUS_RATE, STATUS_SUN = S.ACQUIRING, S.OK, S.RATE_LIMIT, S.SUN_EXCLUSION
 
     params["star_tracker"]["boresight_body"] = [0.0, 0.0, 1.0]
     st = StarTrackerModel(params["star_tracker"], rng(1))
