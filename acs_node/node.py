@@ -8,7 +8,6 @@ Never subscribes to /truth/* and never imports sim_node.
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -142,7 +141,3 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         rosnode.shutdown(node, rc)
     return rc
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -4,7 +4,6 @@ acknowledgement, then follows /acs/status and logs mode changes and FDIR events.
 from __future__ import annotations
 
 import json
-import sys
 import time
 from typing import Any
 
@@ -187,7 +186,3 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         rosnode.shutdown(node, rc)
     return rc
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -6,7 +6,6 @@ count per topic, so acs_node knows when it has all of step k whatever the delive
 
 from __future__ import annotations
 
-import sys
 from typing import Any
 
 import numpy as np
@@ -174,7 +173,3 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         rosnode.shutdown(node, rc)
     return rc
-
-
-if __name__ == "__main__":
-    sys.exit(main())

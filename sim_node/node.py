@@ -12,7 +12,6 @@ from __future__ import annotations
 import array
 import math
 import os
-import sys
 import time
 from typing import Any
 
@@ -319,7 +318,3 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         rosnode.shutdown(node, rc)
     return rc
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -60,13 +60,9 @@ class SpinHold:
     def apply(self, force: FloatArray, z_dot: FloatArray, modal_per_radps: float) -> FloatArray:
         """Sets force[mode] in place; returns the allocation row weights."""
         err = float(z_dot[self.mode]) / modal_per_radps
-        excess = np.sign(err) * max(abs(err) - self.band_radps, 0.0)
-        force[self.mode] = -self.gain_per_s * excess * modal_per_radps
-        ramp = (
-            1.0
-            if self.band_radps <= 0
-            else min(max(abs(err) - self.band_radps, 0.0) / (0.2 * self.band_radps), 1.0)
-        )
+        beyond = max(abs(err) - self.band_radps, 0.0)  # |e| beyond the tolerance band
+        force[self.mode] = -self.gain_per_s * np.sign(err) * beyond * modal_per_radps
+        ramp = 1.0 if self.band_radps <= 0 else min(beyond / (0.2 * self.band_radps), 1.0)
         w = np.ones(len(force))
         w[self.mode] = 1.0 + (self.weight - 1.0) * ramp
         return w

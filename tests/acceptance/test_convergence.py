@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from membrane_sil.scenario import load_scenario
 from tests.integration.helpers import ROOT, sil_command, sil_run
 
 pytestmark = [pytest.mark.ros, pytest.mark.acceptance]
@@ -39,14 +40,14 @@ def test_nominal_equatorial_keeps_nadir_over_one_orbit(tmp_path: Path, ros_domai
 def test_nominal_inclined_stays_within_the_magnetic_bound(tmp_path: Path, ros_domain: int) -> None:
     """i = 10 deg over one orbit from the scenario's dawn start (u0 = 90 deg). No dipole makes torque
     along B, and at i != 0 the precession torque has a component along B: the spin axis leaves nadir
-    cross-track by sin i cos i (sin u - sin u0), at most 2 sin i cos i = 19.7 deg from this start
+    cross-track by sin i cos i (sin u - sin u0), at most 2 sin i cos i = 19.6 deg from this start
     (9.8 deg from a node start; thesis 14.0 deg, start phase not stated; docs/control.md). Bound: that
     envelope + 5 %, with the spin held (0.1 rad/s within 1 %) and no saturation or FDIR event."""
-    rc, output, s = sil_run(
-        tmp_path / "n10", ros_domain, scenario=SCENARIOS / "earth_pointing_10deg.yaml", timeout=2400
-    )
+    scenario = SCENARIOS / "earth_pointing_10deg.yaml"
+    rc, output, s = sil_run(tmp_path / "n10", ros_domain, scenario=scenario, timeout=2400)
     assert rc == 0, output
-    i, u0 = np.radians(10.0), np.radians(90.0)
+    orbit = load_scenario(scenario).data["orbit"]  # the bound follows the scenario's orbit and start
+    i, u0 = np.radians(orbit["inclination_deg"]), np.radians(orbit["phase_deg"])
     envelope_deg = float(np.degrees(np.sin(i) * np.cos(i) * (1.0 + abs(np.sin(u0)))))
     assert s["pointing_error_max_deg"] < 1.05 * envelope_deg
     assert abs(s["spin_rate_final_radps"] - 0.1) < 1e-3
