@@ -59,6 +59,13 @@ def msg_class(msgtype: str) -> Any:
 def qos_for(topic: Topic) -> QoSProfile:
     if topic.latched:
         return READY_QOS
+    if topic.late_joiner_depth:
+        return QoSProfile(
+            history=HistoryPolicy.KEEP_LAST,
+            depth=topic.late_joiner_depth,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
     return LOCKSTEP_QOS if topic.lockstep else EVENT_QOS
 
 

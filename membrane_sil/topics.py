@@ -22,6 +22,7 @@ class Topic:
     subscribers: tuple[str, ...]
     lockstep: bool = True  # on the per-step path: reliable, keep-all
     latched: bool = False  # published once, transient local (late joiners get it)
+    late_joiner_depth: int = 0  # > 0: transient local, the last N samples reach a reader that joins later
 
 
 _ALL_SIM_TIME = (SENSORS, ACS, GROUND, RECORDER)
@@ -56,7 +57,11 @@ TOPICS: tuple[Topic, ...] = (
     Topic("/acs/actuator_cmd", "membrane_sil_interfaces/msg/ActuatorCommand", ACS, (SIM, GROUND, RECORDER)),
     Topic("/acs/attitude_estimate", "membrane_sil_interfaces/msg/AttitudeEstimate", ACS, (RECORDER,)),
     Topic("/acs/status", "membrane_sil_interfaces/msg/AcsStatus", ACS, (GROUND, RECORDER)),
-    Topic("/acs/mode_ack", "membrane_sil_interfaces/msg/ModeAck", ACS, (GROUND, RECORDER)),
+    # transient local: `sil cmd` joins a running graph, and its reader seeing the ACS writer does not mean
+    # the writer has matched the reader yet (discovery is asymmetric); a volatile ack would be lost
+    Topic(
+        "/acs/mode_ack", "membrane_sil_interfaces/msg/ModeAck", ACS, (GROUND, RECORDER), late_joiner_depth=100
+    ),
     Topic("/ground/mode_cmd", "membrane_sil_interfaces/msg/ModeCommand", GROUND, (ACS, RECORDER)),
 )
 
