@@ -94,7 +94,9 @@ integrator:
   scaled_inplane_stiffness_divisor: 25.0  # s; in-plane frequencies / sqrt(s) = / 5, strains x 25 (~4e-6);
                                           # 25 rather than 36: on Case 3 its 300 s statistics fall inside
                                           # the reference's own ensemble spread, s = 36's do not (docs/plant.md)
-  scaled_inplane_time_step_s: 2.5e-3      # = 5e-4 sqrt(s): omega_max dt = 1.51, the thesis step's margin
+  scaled_inplane_time_step_s: 3.125e-3    # 32 steps per 0.1 s control period: omega_max dt = 604 x 3.125e-3
+                                          # = 1.89, 67 % of RK4's limit 2.83 (the thesis step: 1.51 = 53 %);
+                                          # against 2.5e-3 the validation statistics do not move (docs/plant.md)
 
 equilibrium:
   tolerance_m: 1.0e-12          # Newton-Raphson |delta r|_max (epsilon unspecified in the thesis)

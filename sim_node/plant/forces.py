@@ -72,7 +72,7 @@ def state_size(n_free: int) -> int:
     return 6 * n_free + 13
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def reference_orbit(t: float, model: KernelModel) -> tuple[FloatArray, FloatArray]:
     """Analytic circular reference orbit point and velocity, eci (3-1)-(3-2): u = n t + phi_o."""
     u = model.mean_motion * t + model.orbit_phase
@@ -86,7 +86,7 @@ def reference_orbit(t: float, model: KernelModel) -> tuple[FloatArray, FloatArra
     return r, v
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def differential_gravity(
     x0: float, x1: float, x2: float, p0: float, p1: float, p2: float, r0: float, mu: float
 ) -> tuple[float, float, float]:
@@ -108,7 +108,7 @@ def differential_gravity(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def geomagnetic_field(r_cm: FloatArray, model: KernelModel) -> FloatArray:
     """Centred dipole (3-28) at the CM: B = -mu0/(4 pi r^5) {r^2 m_E - 3 (m_E . r) r}, eci."""
     b = np.zeros(3)
@@ -128,7 +128,7 @@ def geomagnetic_field(r_cm: FloatArray, model: KernelModel) -> FloatArray:
     return b
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def attitude_matrix(q0: float, q1: float, q2: float, q3: float) -> FloatArray:
     """R (body -> eci) of the normalised (x, y, z, w) quaternion."""
     n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
@@ -146,7 +146,7 @@ def attitude_matrix(q0: float, q1: float, q2: float, q3: float) -> FloatArray:
     return r
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fill_particles(y: FloatArray, model: KernelModel, pos: FloatArray, vel: FloatArray) -> FloatArray:
     """Positions / velocities of all particles (relative to r_ref, eci); returns R (body -> eci)."""
     nf = model.free.size
@@ -176,7 +176,7 @@ def fill_particles(y: FloatArray, model: KernelModel, pos: FloatArray, vel: Floa
     return rot
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def structural_forces(
     pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
 ) -> None:
@@ -258,7 +258,7 @@ def structural_forces(
         frc[b, 2] -= fa2 + fc2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def centre_of_mass_offset(y: FloatArray, model: KernelModel) -> FloatArray:
     """System CM relative to r_ref (eci): free particles + hub (attached masses lumped)."""
     nf = model.free.size
@@ -277,7 +277,7 @@ def centre_of_mass_offset(y: FloatArray, model: KernelModel) -> FloatArray:
     return acc
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def rhs(
     t: float,
     y: FloatArray,
@@ -411,7 +411,7 @@ def rhs(
         )
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def elastic_energy(pos: FloatArray, model: KernelModel) -> float:
     """Strain energy of membrane springs (incl. the buckling plateau), wire springs and joints."""
     energy = 0.0
@@ -432,15 +432,17 @@ def elastic_energy(pos: FloatArray, model: KernelModel) -> float:
     if model.bending_on:
         for e in range(model.joint_nodes.shape[0]):
             a, b, c = model.joint_nodes[e, 0], model.joint_nodes[e, 1], model.joint_nodes[e, 2]
-            e1 = pos[b] - pos[a]
-            e2 = pos[c] - pos[b]
-            cr = np.cross(e1, e2)
-            phi = math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2), np.dot(e1, e2))
+            e10, e11, e12 = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
+            e20, e21, e22 = pos[c, 0] - pos[b, 0], pos[c, 1] - pos[b, 1], pos[c, 2] - pos[b, 2]
+            x0 = e11 * e22 - e12 * e21
+            x1 = e12 * e20 - e10 * e22
+            x2 = e10 * e21 - e11 * e20
+            phi = math.atan2(math.sqrt(x0 * x0 + x1 * x1 + x2 * x2), e10 * e20 + e11 * e21 + e12 * e22)
             energy += 0.5 * model.joint_stiffness[e] * (phi - model.joint_rest_angle[e]) ** 2
     return energy
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float, FloatArray]:
     """(kinetic energy in the CM frame, elastic energy, angular momentum about the CM in eci)."""
     n_p = model.n_particles
@@ -450,30 +452,74 @@ def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float
     nf = model.free.size
     ob = 6 * nf
     x_cm = centre_of_mass_offset(y, model)
-    v_cm = np.zeros(3)
     total = model.hub_mass
+    v0, v1, v2 = model.hub_mass * y[ob + 3], model.hub_mass * y[ob + 4], model.hub_mass * y[ob + 5]
+    for k in range(nf):
+        mk = model.free_mass[k]
+        total += mk
+        v0 += mk * y[3 * nf + 3 * k]
+        v1 += mk * y[3 * nf + 3 * k + 1]
+        v2 += mk * y[3 * nf + 3 * k + 2]
+    v0, v1, v2 = v0 / total, v1 / total, v2 / total
+    kinetic = 0.0
+    h = np.zeros(3)
+    for k in range(nf + 1):
+        if k < nf:
+            mk = model.free_mass[k]
+            ix, iv = 3 * k, 3 * nf + 3 * k
+        else:
+            mk = model.hub_mass
+            ix, iv = ob, ob + 3
+        r0, r1, r2 = y[ix] - x_cm[0], y[ix + 1] - x_cm[1], y[ix + 2] - x_cm[2]
+        u0, u1, u2 = y[iv] - v0, y[iv + 1] - v1, y[iv + 2] - v2
+        kinetic += 0.5 * mk * (u0 * u0 + u1 * u1 + u2 * u2)
+        h[0] += mk * (r1 * u2 - r2 * u1)
+        h[1] += mk * (r2 * u0 - r0 * u2)
+        h[2] += mk * (r0 * u1 - r1 * u0)
+    w0, w1, w2 = y[ob + 10], y[ob + 11], y[ob + 12]
+    hi = model.hub_inertia
+    iw0 = hi[0, 0] * w0 + hi[0, 1] * w1 + hi[0, 2] * w2
+    iw1 = hi[1, 0] * w0 + hi[1, 1] * w1 + hi[1, 2] * w2
+    iw2 = hi[2, 0] * w0 + hi[2, 1] * w1 + hi[2, 2] * w2
+    kinetic += 0.5 * (w0 * iw0 + w1 * iw1 + w2 * iw2)
+    for c in range(3):
+        h[c] += rot[c, 0] * iw0 + rot[c, 1] * iw1 + rot[c, 2] * iw2
+    return kinetic, elastic_energy(pos, model), h
+
+
+@njit(cache=True, error_model="numpy")
+def snapshot(
+    y: FloatArray, t: float, model: KernelModel, membrane_body: FloatArray
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, float]:
+    """What `MembranePlant.truth()` reports, in one compiled call: (unit q, r_cm eci, v_cm eci, B eci,
+    energy); `membrane_body` (n_p, 3) receives every particle's position from the CM, body axes."""
+    n_p = model.n_particles
+    pos = np.zeros((n_p, 3))
+    vel = np.zeros((n_p, 3))
+    rot = fill_particles(y, model, pos, vel)
+    nf = model.free.size
+    ob = 6 * nf
+    x_cm = centre_of_mass_offset(y, model)
+    total = model.hub_mass
+    v_cm = np.empty(3)
     for c in range(3):
         v_cm[c] = model.hub_mass * y[ob + 3 + c]
     for k in range(nf):
         total += model.free_mass[k]
         for c in range(3):
             v_cm[c] += model.free_mass[k] * y[3 * nf + 3 * k + c]
-    v_cm /= total
-    kinetic = 0.0
-    h = np.zeros(3)
-    for k in range(nf + 1):
-        if k < nf:
-            mk = model.free_mass[k]
-            r = y[3 * k : 3 * k + 3] - x_cm
-            v = y[3 * nf + 3 * k : 3 * nf + 3 * k + 3] - v_cm
-        else:
-            mk = model.hub_mass
-            r = y[ob : ob + 3] - x_cm
-            v = y[ob + 3 : ob + 6] - v_cm
-        kinetic += 0.5 * mk * np.dot(v, v)
-        h += mk * np.cross(r, v)
-    w = y[ob + 10 : ob + 13].copy()
-    iw = model.hub_inertia @ w
-    kinetic += 0.5 * np.dot(w, iw)
-    h += rot @ iw
-    return kinetic, elastic_energy(pos, model), h
+    r_ref, v_ref = reference_orbit(t, model)
+    r_cm = np.empty(3)
+    for c in range(3):
+        v_cm[c] = v_ref[c] + v_cm[c] / total
+        r_cm[c] = r_ref[c] + x_cm[c]
+    for p in range(n_p):
+        d0, d1, d2 = pos[p, 0] - x_cm[0], pos[p, 1] - x_cm[1], pos[p, 2] - x_cm[2]
+        for c in range(3):
+            membrane_body[p, c] = d0 * rot[0, c] + d1 * rot[1, c] + d2 * rot[2, c]
+    qn = math.sqrt(y[ob + 6] ** 2 + y[ob + 7] ** 2 + y[ob + 8] ** 2 + y[ob + 9] ** 2)
+    q = np.empty(4)
+    for c in range(4):
+        q[c] = y[ob + 6 + c] / qn
+    kinetic, elastic, _h = energy_and_momentum(y, model)
+    return q, r_cm, v_cm, geomagnetic_field(r_cm, model), kinetic + elastic

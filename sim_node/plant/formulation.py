@@ -21,7 +21,7 @@ What the scaling changes and keeps (force-strain curve of one element, F(δ) wit
 * wire bending joints, masses, hub, gravity, Lorentz force and the field are untouched;
 * consequence: every in-plane elastic frequency drops by sqrt(s) (3 019 -> 604 rad/s for the
   stiffest one at s = 25), which moves the explicit RK4 limit from 9.6e-4 to ~4.8e-3 s (the step is
-  5e-4 sqrt(s) = 2.5e-3 s, the thesis's margin), while the out-of-plane (tension-stiffened, T/l) and
+  3.125e-3 s, 67 % of the RK4 limit, docs/plant.md §10), while the out-of-plane (tension-stiffened, T/l) and
   attitude dynamics, 0.05-10 rad/s, are unchanged to the order of the strain while the deflection
   stays small.
 * NOT kept exactly: when EM loads drive large out-of-plane deflection (tens of cm), the second-order

@@ -25,7 +25,7 @@ STATUS_OK = 0
 STATUS_NON_FINITE = 1
 
 
-@njit(cache=False)  # see module docstring
+@njit(cache=False, error_model="numpy")  # see module docstring
 def _all_finite(y: FloatArray) -> bool:
     for v in y:
         if not math.isfinite(v):
@@ -33,7 +33,7 @@ def _all_finite(y: FloatArray) -> bool:
     return True
 
 
-@njit(cache=False)  # see module docstring
+@njit(cache=False, error_model="numpy")  # see module docstring
 def _normalise_quaternion(y: FloatArray, offset: int) -> None:
     n = math.sqrt(y[offset] ** 2 + y[offset + 1] ** 2 + y[offset + 2] ** 2 + y[offset + 3] ** 2)
     if n > 0.0:
@@ -41,7 +41,7 @@ def _normalise_quaternion(y: FloatArray, offset: int) -> None:
             y[offset + c] /= n
 
 
-@njit(cache=False)  # see module docstring
+@njit(cache=False, error_model="numpy")  # see module docstring
 def rk4_step(
     t: float,
     h: float,
@@ -76,7 +76,7 @@ def rk4_step(
     _normalise_quaternion(y, 6 * model.free.size + 6)
 
 
-@njit(cache=False)  # see module docstring
+@njit(cache=False, error_model="numpy")  # see module docstring
 def rk4_advance(
     y: FloatArray,
     t0: float,
@@ -112,7 +112,7 @@ def rk4_advance(
     return STATUS_OK
 
 
-@njit(cache=False)  # see module docstring
+@njit(cache=False, error_model="numpy")  # see module docstring
 def evaluate_rhs(
     t: float, y: FloatArray, model: KernelModel, mtq: FloatArray, currents: FloatArray, n_repeat: int
 ) -> FloatArray:

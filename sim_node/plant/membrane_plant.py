@@ -23,9 +23,8 @@ from sim_node.plant.forces import (
     FIELD_UNIFORM,
     KernelModel,
     energy_and_momentum,
-    fill_particles,
-    geomagnetic_field,
     reference_orbit,
+    snapshot,
     state_size,
 )
 from sim_node.plant.formulation import apply_formulation
@@ -303,33 +302,19 @@ class MembranePlant:
 
     def truth(self) -> PlantTruth:
         y = self._state
-        model = self._model
-        n_p = self.particle_count
-        pos = np.zeros((n_p, 3))
-        vel = np.zeros((n_p, 3))
-        rot = fill_particles(y, model, pos, vel)
-        nf = self.geometry.free.size
-        ob = 6 * nf
-        masses = np.concatenate([self.geometry.free_mass_kg, [model.hub_mass]])
-        xs = np.vstack([y[: 3 * nf].reshape(-1, 3), y[ob : ob + 3]])
-        vs = np.vstack([y[3 * nf : 6 * nf].reshape(-1, 3), y[ob + 3 : ob + 6]])
-        x_cm = (masses[:, None] * xs).sum(axis=0) / masses.sum()
-        v_cm = (masses[:, None] * vs).sum(axis=0) / masses.sum()
-        r_ref, v_ref = reference_orbit(self._time_s, model)
-        r_cm = r_ref + x_cm
-        b_eci = geomagnetic_field(r_cm, model)
-        kinetic, elastic, _ = energy_and_momentum(y, model)
-        q = y[ob + 6 : ob + 10] / np.linalg.norm(y[ob + 6 : ob + 10])
+        ob = 6 * self.geometry.free.size
+        membrane_body = np.empty((self.particle_count, 3))
+        q, r_cm, v_cm, b_eci, energy = snapshot(y, self._time_s, self._model, membrane_body)
         return PlantTruth(
             time_s=self._time_s,
-            hub_attitude_eci=q.copy(),
+            hub_attitude_eci=q,
             hub_angular_velocity_body=y[ob + 10 : ob + 13].copy(),
             position_eci=r_cm,
-            velocity_eci=v_ref + v_cm,
+            velocity_eci=v_cm,
             magnetic_field_eci=b_eci,
-            spin_axis_eci=rot[:, 2].copy(),
-            membrane_positions_body=(pos - x_cm) @ rot,
-            energy_j=float(kinetic + elastic),
+            spin_axis_eci=quat.to_matrix(q)[:, 2].copy(),
+            membrane_positions_body=membrane_body,
+            energy_j=float(energy),
         )
 
     # ------------------------------------------------------------------ diagnostics
