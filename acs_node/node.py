@@ -132,7 +132,7 @@ class AcsNode:
 
 def main(argv: list[str] | None = None) -> int:
     stop, _ = rosnode.init(argv)
-    node = rosnode.make_node(ACS)
+    node = rosnode.make_node(ACS, use_sim_time=False)  # stamps come from the sensor frames (topics.py)
     rc = 1
     try:
         with stop.exit_on_signal():  # nothing produced yet: a signal ends the process at once

@@ -55,17 +55,30 @@ def node_cores(node: str, chain_core: int | None, all_cores: set[int]) -> set[in
     return {chain_core} if node in CHAIN_NODES else off_chain_cores(chain_core, all_cores)
 
 
+def chain_policy_batch(node: str, chain_core: int | None) -> bool:
+    """Whether `node` runs under SCHED_BATCH: the chain's processes when they share a reserved core."""
+    return chain_core is not None and node in CHAIN_NODES
+
+
 def off_chain_cores(chain_core: int, all_cores: set[int]) -> set[int]:
     return (all_cores - {chain_core}) or {chain_core}
 
 
-def child_setup(cores: set[int] | None) -> Callable[[], None]:
-    """A Popen preexec_fn: die with the parent (ros_env.die_with_parent), then take `cores`."""
+def child_setup(cores: set[int] | None, batch: bool = False) -> Callable[[], None]:
+    """A Popen preexec_fn: die with the parent (ros_env.die_with_parent), then take `cores` (and the
+    SCHED_BATCH policy if `batch`: the lockstep chain's processes, see `chain_policy_batch`)."""
     from membrane_sil.ros_env import die_with_parent
 
     def setup() -> None:
         die_with_parent()
         if cores is not None:
             os.sched_setaffinity(0, cores)
+        if batch:
+            # SCHED_BATCH: a woken chain process does not preempt the one running (CFS wake-up
+            # preemption off), so each runs until it blocks: sensors_node publishes a step's
+            # messages in one go and acs_node then takes them in one go, instead of a switch per
+            # message. 20.4-20.7x against 17.7-19.5x (`sil bench graph --duration 300`, alternating).
+            # Inherited by every thread the process creates later (DDS included); no privilege needed.
+            os.sched_setscheduler(0, os.SCHED_BATCH, os.sched_param(0))
 
     return setup

@@ -91,6 +91,14 @@ class Recorder:
                 if self.sim_diagnostics.get("final") == "true":
                     self.sim_final.set()
 
+    def acs_telemetry_complete(self) -> bool:
+        """One /acs/status and one /acs/attitude_estimate per /acs/actuator_cmd received. acs_node
+        publishes them just after the command, and sim_node's final diagnostics can overtake them
+        (different writers): the runner waits for this before stopping the graph."""
+        with self.lock:
+            n = self.received["/acs/actuator_cmd"]
+            return self.received["/acs/status"] >= n and self.received["/acs/attitude_estimate"] >= n
+
     def close(self) -> None:
         import rclpy
 

@@ -14,20 +14,27 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, TextIO
 
 from membrane_sil import params as P
 from membrane_sil.commands import MODE_NAMES
-from membrane_sil.cpu_affinity import child_setup, node_cores, off_chain_cores, reserve_chain_core
+from membrane_sil.cpu_affinity import (
+    chain_policy_batch,
+    child_setup,
+    node_cores,
+    off_chain_cores,
+    reserve_chain_core,
+)
 from membrane_sil.ros_env import ensure_localhost_discovery, graph_environment
 from membrane_sil.scenario import Scenario
 from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
 
 NODE_MODULES = {SIM: "sim_node", SENSORS: "sensors_node", ACS: "acs_node", GROUND: "ground_node"}  # python -m
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
+TELEMETRY_WAIT_S = 5.0  # wall s after sim_node's final diagnostics for acs_node's last telemetry
 STOP_GRACE_S = 20.0  # wall s between SIGINT and SIGKILL (sim_node's final acks take up to 5 s + linger)
 
 
@@ -185,7 +192,9 @@ def run_scenario(
                     stderr=subprocess.STDOUT,
                     stdin=subprocess.DEVNULL,
                     start_new_session=True,  # a terminal's Ctrl-C reaches sil only; sil stops the nodes
-                    preexec_fn=child_setup(node_cores(node, chain_core, all_cores)),
+                    preexec_fn=child_setup(
+                        node_cores(node, chain_core, all_cores), chain_policy_batch(node, chain_core)
+                    ),
                 )
             status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0)
         finally:
@@ -301,15 +310,26 @@ def _monitor(
         wall = time.monotonic() - (stepping_since or wall0)
         bar.update(sim_s, wall, mode, recorder.sim_diagnostics.get("lockstep_misses", "0"))
         if recorder.sim_final.is_set():
+            _wait_for(recorder.acs_telemetry_complete, TELEMETRY_WAIT_S)
             bar.done()
             return recorder.sim_diagnostics.get("exit_status", "unknown"), ""
         if sim_rc is not None:
             recorder.sim_final.wait(timeout=5.0)
+            _wait_for(recorder.acs_telemetry_complete, TELEMETRY_WAIT_S)
             bar.done()
             if sim_rc != 0:
                 return "sim_failed", f"sim_node exited with {sim_rc} (see logs/sim_node.log)"
             return recorder.sim_diagnostics.get("exit_status", f"sim_node exit {sim_rc}"), ""
         time.sleep(0.05)
+
+
+def _wait_for(condition: Callable[[], bool], timeout_s: float) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.01)
+    return True
 
 
 _USAGE: dict[int, dict[str, float]] = {}

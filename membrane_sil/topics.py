@@ -25,10 +25,14 @@ class Topic:
     late_joiner_depth: int = 0  # > 0: transient local, the last N samples reach a reader that joins later
 
 
-_ALL_SIM_TIME = (SENSORS, ACS, GROUND, RECORDER)
+# /clock readers: ground_node (use_sim_time: it stamps uplinked commands from its clock) and the
+# recorder. sensors_node and acs_node stamp everything from the step's truth/sensor stamps and never
+# read a clock, so they do not take /clock: a subscription would cost each of them a callback per
+# step on the lockstep chain's core (docs/architecture.md, "Speed").
+_CLOCK_READERS = (GROUND, RECORDER)
 
 TOPICS: tuple[Topic, ...] = (
-    Topic("/clock", "rosgraph_msgs/msg/Clock", SIM, _ALL_SIM_TIME),
+    Topic("/clock", "rosgraph_msgs/msg/Clock", SIM, _CLOCK_READERS),
     Topic("/truth/state", "membrane_sil_interfaces/msg/TruthState", SIM, (SENSORS, RECORDER)),
     Topic(
         "/truth/membrane_reference",

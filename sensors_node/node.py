@@ -164,7 +164,7 @@ class SensorsNode:
 
 def main(argv: list[str] | None = None) -> int:
     stop, _ = rosnode.init(argv)
-    node = rosnode.make_node(SENSORS)
+    node = rosnode.make_node(SENSORS, use_sim_time=False)  # stamps come from the truth (topics.py)
     rc = 1
     try:
         with stop.exit_on_signal():  # nothing produced yet: a signal ends the process at once

@@ -155,9 +155,8 @@ class SimNode:
         m.rejected_commands = self.stepper.counters.rejected_commands
         m.energy_j = float(truth.energy_j)
         self.endpoints.pubs["/truth/state"].publish(m)
-        # /clock after the truth: the truth starts the step's chain (sensors -> ACS) at once, while /clock
-        # (4 readers, ~0.8 ms to publish) goes out in parallel. No node takes its step time from /clock:
-        # every message is stamped from the step index.
+        # /clock after the truth, which starts the step's chain. No node takes its step time from /clock
+        # (every message is stamped from the step index); its readers are ground_node and the recorder.
         self._clock_msg.clock.sec, self._clock_msg.clock.nanosec = simtime.split_ns(t_ns)
         self.endpoints.pubs["/clock"].publish(self._clock_msg)
 

@@ -28,3 +28,29 @@ def test_chain_nodes_share_one_core_and_the_rest_take_the_others() -> None:
     assert node_cores("sensors_node", 1, cores) == {1}
     assert node_cores("ground_node", 1, cores) == {0}
     assert node_cores("ground_node", None, cores) is None
+
+
+def test_chain_nodes_run_batch_only_when_they_share_a_reserved_core() -> None:
+    assert cpu_affinity.chain_policy_batch("sim_node", 1)
+    assert cpu_affinity.chain_policy_batch("acs_node", 0)
+    assert not cpu_affinity.chain_policy_batch("ground_node", 1)
+    assert not cpu_affinity.chain_policy_batch("sim_node", None)  # placement off: the OS decides
+
+
+def test_child_setup_applies_sched_batch_in_the_child() -> None:
+    """The preexec function runs in the child: affinity and SCHED_BATCH are the child's, not ours."""
+    import os
+    import subprocess
+    import sys
+
+    core = sorted(os.sched_getaffinity(0))[0]
+    out = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.sched_getscheduler(0), sorted(os.sched_getaffinity(0)))"],
+        preexec_fn=cpu_affinity.child_setup({core}, batch=True),
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split(maxsplit=1)
+    assert int(out[0]) == os.SCHED_BATCH
+    assert out[1].strip() == str([core])
+    assert os.sched_getscheduler(0) == os.SCHED_OTHER
