@@ -81,8 +81,11 @@ class PseudoInversePID:
         self.n_modes = len(self.gains.kp)
         self.mtq_map, self.loop_map = self.model.input_force_maps(self.n_modes)
         self.integral = np.zeros(self.n_modes)
-        # z4_dot per rad/s of spin about body z: 1 / (theta_3 component of the spin mode) = sqrt(I_S)
-        self.spin_modal_per_radps = 1.0 / float(self.model.Phi[2, 3]) if self.n_modes > 3 else 1.0
+        # z_dot of the held mode per rad/s of spin about body z: 1 / (its theta_3 component) = sqrt(I_S)
+        spin_mode = self.spin_hold.mode if self.spin_hold is not None else 3
+        self.spin_modal_per_radps = (
+            1.0 / float(self.model.Phi[2, spin_mode]) if self.n_modes > spin_mode else 1.0
+        )
 
     def reset(self) -> None:
         self.integral[:] = 0.0

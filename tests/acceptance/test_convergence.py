@@ -99,5 +99,9 @@ def test_maneuver_from_10deg_converges(tmp_path: Path, ros_domain: int) -> None:
     assert s["pointing_error_final_deg"] < 0.1
     assert s["convergence_time_s"] is not None and s["convergence_time_s"] <= 4000.0
     assert s["corner_displacement_max_m"] < CORNER_BOUND_M
-    assert abs(s["spin_rate_final_radps"] - 0.1) < 6e-3  # within the MANEUVER spin band (5 %) + margin
+    scn = load_scenario(SCENARIOS / "maneuver_10deg.yaml", [])
+    band = float(scn.node_params["acs"]["control"]["maneuver"]["spin_hold_band_radps"])
+    spin = float(scn.data["initial"]["spin_rate_radps"])
+    # the hold acts beyond the band and then settles just outside it (measured 0.1051 rad/s, band 5e-3)
+    assert abs(s["spin_rate_final_radps"] - spin) < 1.2 * band
     assert s["lockstep_misses"] == 0 and s["fdir_events"] == 0
