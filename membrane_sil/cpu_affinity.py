@@ -6,6 +6,10 @@ off-chain work (recorder in the `sil` process, ground_node) uses the others. Mea
 `sil bench graph --duration 300`: 17.6x with the chain on one core and recorder/ground on the other,
 16.3x unplaced, 14.2x with sim_node and sensors/ACS on different cores.
 
+With the chain on one core its processes also run under SCHED_BATCH (`chain_policy_batch`): no
+wake-up preemption, so each runs until it blocks instead of being cut at every message it sends
+(20.4-20.7x against 17.7-19.5x, docs/architecture.md "Speed").
+
 `auto` reserves a core machine-wide (a lock file per core, so that concurrent graphs — a campaign,
 pytest-xdist — take different cores); with no free core, or a single core, nothing is pinned.
 """
