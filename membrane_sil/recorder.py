@@ -91,12 +91,16 @@ class Recorder:
                 if self.sim_diagnostics.get("final") == "true":
                     self.sim_final.set()
 
-    def acs_telemetry_complete(self) -> bool:
-        """One /acs/status and one /acs/attitude_estimate per /acs/actuator_cmd received. acs_node
-        publishes them just after the command, and sim_node's final diagnostics can overtake them
-        (different writers): the runner waits for this before stopping the graph."""
+    def acs_output_complete(self, command_per_state: bool) -> bool:
+        """The ACS's answers to the last states are in: (if `command_per_state`) one /acs/actuator_cmd
+        per /truth/state, and one /acs/status and /acs/attitude_estimate per command. sim_node publishes
+        its final diagnostics right after the last state, without waiting for that state's command, so
+        they can arrive before the ACS's last outputs (different writers): the runner waits for this
+        before it stops the graph."""
         with self.lock:
             n = self.received["/acs/actuator_cmd"]
+            if command_per_state and n < self.received["/truth/state"]:
+                return False
             return self.received["/acs/status"] >= n and self.received["/acs/attitude_estimate"] >= n
 
     def close(self) -> None:

@@ -34,7 +34,7 @@ from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
 
 NODE_MODULES = {SIM: "sim_node", SENSORS: "sensors_node", ACS: "acs_node", GROUND: "ground_node"}  # python -m
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
-TELEMETRY_WAIT_S = 5.0  # wall s after sim_node's final diagnostics for acs_node's last telemetry
+ACS_WAIT_S = 5.0  # wall s after sim_node's final diagnostics for acs_node's last outputs
 STOP_GRACE_S = 20.0  # wall s between SIGINT and SIGKILL (sim_node's final acks take up to 5 s + linger)
 
 
@@ -310,17 +310,23 @@ def _monitor(
         wall = time.monotonic() - (stepping_since or wall0)
         bar.update(sim_s, wall, mode, recorder.sim_diagnostics.get("lockstep_misses", "0"))
         if recorder.sim_final.is_set():
-            _wait_for(recorder.acs_telemetry_complete, TELEMETRY_WAIT_S)
+            _wait_for(lambda: recorder.acs_output_complete(_command_per_state(scn, recorder)), ACS_WAIT_S)
             bar.done()
             return recorder.sim_diagnostics.get("exit_status", "unknown"), ""
         if sim_rc is not None:
             recorder.sim_final.wait(timeout=5.0)
-            _wait_for(recorder.acs_telemetry_complete, TELEMETRY_WAIT_S)
+            _wait_for(lambda: recorder.acs_output_complete(_command_per_state(scn, recorder)), ACS_WAIT_S)
             bar.done()
             if sim_rc != 0:
                 return "sim_failed", f"sim_node exited with {sim_rc} (see logs/sim_node.log)"
             return recorder.sim_diagnostics.get("exit_status", f"sim_node exit {sim_rc}"), ""
         time.sleep(0.05)
+
+
+def _command_per_state(scn: Scenario, recorder: Any) -> bool:
+    """Lockstep without a miss: every published state has its command (the last one included)."""
+    misses = recorder.sim_diagnostics.get("lockstep_misses", "0")
+    return bool(scn.data["lockstep"]["mode"] == "lockstep" and misses == "0")
 
 
 def _wait_for(condition: Callable[[], bool], timeout_s: float) -> bool:
