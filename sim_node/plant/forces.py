@@ -443,24 +443,31 @@ def elastic_energy(pos: FloatArray, model: KernelModel) -> float:
 
 
 @njit(cache=True, error_model="numpy")
-def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float, FloatArray]:
-    """(kinetic energy in the CM frame, elastic energy, angular momentum about the CM in eci)."""
-    n_p = model.n_particles
-    pos = np.zeros((n_p, 3))
-    vel = np.zeros((n_p, 3))
-    rot = fill_particles(y, model, pos, vel)
+def centre_of_mass_velocity(y: FloatArray, model: KernelModel) -> FloatArray:
+    """System CM velocity relative to the reference orbit point (eci): free particles + hub."""
     nf = model.free.size
     ob = 6 * nf
-    x_cm = centre_of_mass_offset(y, model)
     total = model.hub_mass
-    v0, v1, v2 = model.hub_mass * y[ob + 3], model.hub_mass * y[ob + 4], model.hub_mass * y[ob + 5]
+    v = np.empty(3)
+    for c in range(3):
+        v[c] = model.hub_mass * y[ob + 3 + c]
     for k in range(nf):
         mk = model.free_mass[k]
         total += mk
-        v0 += mk * y[3 * nf + 3 * k]
-        v1 += mk * y[3 * nf + 3 * k + 1]
-        v2 += mk * y[3 * nf + 3 * k + 2]
-    v0, v1, v2 = v0 / total, v1 / total, v2 / total
+        for c in range(3):
+            v[c] += mk * y[3 * nf + 3 * k + c]
+    for c in range(3):
+        v[c] /= total
+    return v
+
+
+@njit(cache=True, error_model="numpy")
+def _energy_and_momentum_of(
+    y: FloatArray, model: KernelModel, pos: FloatArray, rot: FloatArray, x_cm: FloatArray, v_cm: FloatArray
+) -> tuple[float, float, FloatArray]:
+    """`energy_and_momentum` for particles already filled (`fill_particles`) and the CM already known."""
+    nf = model.free.size
+    ob = 6 * nf
     kinetic = 0.0
     h = np.zeros(3)
     for k in range(nf + 1):
@@ -471,7 +478,7 @@ def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float
             mk = model.hub_mass
             ix, iv = ob, ob + 3
         r0, r1, r2 = y[ix] - x_cm[0], y[ix + 1] - x_cm[1], y[ix + 2] - x_cm[2]
-        u0, u1, u2 = y[iv] - v0, y[iv + 1] - v1, y[iv + 2] - v2
+        u0, u1, u2 = y[iv] - v_cm[0], y[iv + 1] - v_cm[1], y[iv + 2] - v_cm[2]
         kinetic += 0.5 * mk * (u0 * u0 + u1 * u1 + u2 * u2)
         h[0] += mk * (r1 * u2 - r2 * u1)
         h[1] += mk * (r2 * u0 - r0 * u2)
@@ -488,30 +495,35 @@ def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float
 
 
 @njit(cache=True, error_model="numpy")
+def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float, FloatArray]:
+    """(kinetic energy in the CM frame, elastic energy, angular momentum about the CM in eci)."""
+    pos = np.zeros((model.n_particles, 3))
+    vel = np.zeros((model.n_particles, 3))
+    rot = fill_particles(y, model, pos, vel)
+    x_cm = centre_of_mass_offset(y, model)
+    return _energy_and_momentum_of(y, model, pos, rot, x_cm, centre_of_mass_velocity(y, model))
+
+
+@njit(cache=True, error_model="numpy")
 def snapshot(
     y: FloatArray, t: float, model: KernelModel, membrane_body: FloatArray
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, float]:
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, float]:
     """What `MembranePlant.truth()` reports, in one compiled call: (unit q, r_cm eci, v_cm eci, B eci,
-    energy); `membrane_body` (n_p, 3) receives every particle's position from the CM, body axes."""
+    spin axis eci, energy); `membrane_body` (n_p, 3) receives every particle's position from the CM,
+    body axes. The particles and the CM are computed once, for the truth and the energy alike."""
     n_p = model.n_particles
     pos = np.zeros((n_p, 3))
     vel = np.zeros((n_p, 3))
     rot = fill_particles(y, model, pos, vel)
-    nf = model.free.size
-    ob = 6 * nf
+    ob = 6 * model.free.size
     x_cm = centre_of_mass_offset(y, model)
-    total = model.hub_mass
-    v_cm = np.empty(3)
-    for c in range(3):
-        v_cm[c] = model.hub_mass * y[ob + 3 + c]
-    for k in range(nf):
-        total += model.free_mass[k]
-        for c in range(3):
-            v_cm[c] += model.free_mass[k] * y[3 * nf + 3 * k + c]
+    v_rel = centre_of_mass_velocity(y, model)
+    kinetic, elastic, _h = _energy_and_momentum_of(y, model, pos, rot, x_cm, v_rel)
     r_ref, v_ref = reference_orbit(t, model)
     r_cm = np.empty(3)
+    v_cm = np.empty(3)
     for c in range(3):
-        v_cm[c] = v_ref[c] + v_cm[c] / total
+        v_cm[c] = v_ref[c] + v_rel[c]
         r_cm[c] = r_ref[c] + x_cm[c]
     for p in range(n_p):
         d0, d1, d2 = pos[p, 0] - x_cm[0], pos[p, 1] - x_cm[1], pos[p, 2] - x_cm[2]
@@ -521,5 +533,7 @@ def snapshot(
     q = np.empty(4)
     for c in range(4):
         q[c] = y[ob + 6 + c] / qn
-    kinetic, elastic, _h = energy_and_momentum(y, model)
-    return q, r_cm, v_cm, geomagnetic_field(r_cm, model), kinetic + elastic
+    spin_axis = np.empty(3)
+    for c in range(3):
+        spin_axis[c] = rot[c, 2]
+    return q, r_cm, v_cm, geomagnetic_field(r_cm, model), spin_axis, kinetic + elastic

@@ -304,7 +304,7 @@ class MembranePlant:
         y = self._state
         ob = 6 * self.geometry.free.size
         membrane_body = np.empty((self.particle_count, 3))
-        q, r_cm, v_cm, b_eci, energy = snapshot(y, self._time_s, self._model, membrane_body)
+        q, r_cm, v_cm, b_eci, spin_axis, energy = snapshot(y, self._time_s, self._model, membrane_body)
         return PlantTruth(
             time_s=self._time_s,
             hub_attitude_eci=q,
@@ -312,7 +312,7 @@ class MembranePlant:
             position_eci=r_cm,
             velocity_eci=v_cm,
             magnetic_field_eci=b_eci,
-            spin_axis_eci=quat.to_matrix(q)[:, 2].copy(),
+            spin_axis_eci=spin_axis,
             membrane_positions_body=membrane_body,
             energy_j=float(energy),
         )
