@@ -38,6 +38,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
         f"(RTF {s['real_time_factor']:.1f}x), lockstep misses {s['lockstep_misses']}, "
         f"final mode {s['final_mode']}"
     )
+    if s.get("exit_detail"):
+        print(f"  why:     {s['exit_detail']}")
     print(f"  bag:     {s['bag']}")
     print(f"  summary: {result.out_dir / 'summary.json'}")
     print(f"  logs:    {result.out_dir / 'logs'}")

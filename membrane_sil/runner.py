@@ -239,6 +239,7 @@ def run_scenario(
         "sim_wall_waiting_for_command_s": float(diag.get("wall_waiting_s", 0.0)),
         "rejected_actuator_commands": int(diag.get("rejected_commands", 0)),
         "exit_status": exit_status,
+        "exit_detail": diag.get("exit_detail", ""),
         "final_mode": MODE_NAMES.get(final_status.mode, str(final_status.mode)) if final_status else "none",
         "mode_changes": int(final_status.mode_changes) if final_status else 0,
         "fdir_events": int(final_status.fdir_events) if final_status else 0,

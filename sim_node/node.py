@@ -81,6 +81,7 @@ class SimNode:
         self._clock_msg = Clock()
         self._truth_msg = TruthState()
         self.exit_status = "running"
+        self.exit_detail = ""  # why the run ended, where the status alone does not say
         self.wall_start = 0.0
         self.wall_plant_s = 0.0  # wall time inside the plant's advance (the graph's critical path ...)
         self.wall_waiting_s = 0.0  # ... and waiting for the ACS command of the step (sensors + ACS + DDS)
@@ -127,6 +128,7 @@ class SimNode:
         domain = os.environ.get("ROS_DOMAIN_ID", "0")
         self.log.error(f"ROS domain {domain} is shared with another graph, refusing to run: {foreign}")
         self.exit_status = "foreign_graph_in_domain"
+        self.exit_detail = f"ROS domain {domain}: " + "; ".join(foreign)
         self.publish_diagnostics(final=True)
         return True
 
@@ -183,7 +185,8 @@ class SimNode:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
         c = self.stepper.counters
-        wall = max(time.monotonic() - self.wall_start, 1e-9)
+        # Before the first step nothing has run: wall time 0, not the age of the monotonic clock.
+        wall = max(time.monotonic() - self.wall_start, 1e-9) if self.wall_start else 1e-9
         sim_s = self.stepper.step * self.period_ns * 1e-9
         values = {
             "step": self.stepper.step,
@@ -199,6 +202,7 @@ class SimNode:
             "wall_waiting_s": f"{self.wall_waiting_s:.3f}",
             "mode": self.mode,
             "exit_status": self.exit_status,
+            "exit_detail": self.exit_detail,
             "final": str(final).lower(),
         }
         status = DiagnosticStatus()
@@ -234,6 +238,8 @@ class SimNode:
     def run(self) -> int:
         if not self.wait_for_graph():
             self.exit_status = "interrupted" if self.stop.stop else "startup_timeout"
+            if not self.stop.stop:
+                self.exit_detail = "missing: " + ", ".join(self._missing())
             return EXIT_OK if self.stop.stop else EXIT_STARTUP
         if self._refuse_foreign_graph():
             return EXIT_STARTUP

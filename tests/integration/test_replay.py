@@ -18,10 +18,10 @@ pytestmark = pytest.mark.ros
 
 @pytest.fixture(scope="module")
 def recorded(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    from tests.conftest import reserve_domain
+    from tests.conftest import reserved_domain
 
     out = tmp_path_factory.mktemp("rec") / "run"
-    with reserve_domain() as did:
+    with reserved_domain() as did:
         rc, output, s = sil_run(out, int(did), "duration_s=12")
     assert rc == 0, output
     return Path(s["bag"])
