@@ -213,6 +213,18 @@ def _deep_update(base: dict[str, Any], upd: Mapping[str, Any]) -> None:
             base[k] = copy.deepcopy(v)
 
 
+def _check_membrane_parameters(plant: dict[str, Any]) -> None:
+    """The plant's own semantic checks (ranges, choices, formulation constraints) at load time, so
+    that `sil run` refuses a bad `plant.*` value before any process starts. Imported here, not at
+    module level: this module is shared with acs_node, which never imports plant code."""
+    from sim_node.plant.parameters import ParameterError, parameters_from_dict
+
+    try:
+        parameters_from_dict(plant)
+    except ParameterError as e:
+        raise ScenarioError(f"plant.{e}") from e
+
+
 def load_scenario(path: str | Path, sets: list[str] | tuple[str, ...] = ()) -> Scenario:
     """Load, merge and validate; raises ScenarioError naming the first bad key."""
     path = Path(path)
@@ -243,6 +255,8 @@ def load_scenario(path: str | Path, sets: list[str] | tuple[str, ...] = ()) -> S
             )
     plant_file = plant_param_file(data["plant_model"])
     plant = merge_checked(P.load_yaml(plant_file) or {}, raw.get("plant", {}), "plant")
+    if data["plant_model"] == "membrane":
+        _check_membrane_parameters(plant)
     node_params = {}
     for section, (file, node_name) in NODE_PARAM_FILES.items():
         node_params[section] = merge_checked(

@@ -81,14 +81,14 @@ initial:
   spin_phase_deg: 0.0           # initial alpha_3
 
 integrator:
-  method: rk4                   # 4th-order Runge-Kutta (Table 4-1)
-  formulation: scaled_inplane   # FORMULATION (docs/plant.md sec. 10): "scaled_inplane" (default) = in-plane
-                                # axial stiffness of membrane and wire divided by s, buckling LOAD k l_cr
-                                # kept, dampers by (3-12) on the scaled k (zeta kept), RK4 at
-                                # scaled_inplane_time_step_s (5x the thesis step); agreement with the
+  method: rk4                   # 4th-order Runge-Kutta (Table 4-1), of the reference and scaled_inplane formulations
+  formulation: leapfrog         # FORMULATION (docs/plant.md sec. 10): "leapfrog" (default) = the thesis model
+                                # unchanged, kick-drift-kick (velocity Verlet) at leapfrog_time_step_s: one
+                                # force evaluation per step instead of RK4's four; agreement with the RK4
                                 # reference on the validation cases: tests/plant/test_plant_formulation.py.
-                                # "reference" = the thesis model, RK4 at time_step_s (--set
-                                # plant.integrator.formulation=reference)
+                                # "reference" = the thesis: RK4 at time_step_s. "scaled_inplane" = in-plane
+                                # stiffness / s, RK4 at scaled_inplane_time_step_s (faster, less accurate on
+                                # the hub-driven Case 2; kept for comparison)
   time_step_s: 5.0e-4           # 5.00e-4 s (Table 4-1); explicit stability limit ~9.6e-4 s
   finite_check_interval_steps: 200  # non-finite state check period inside the compiled loop
   scaled_inplane_stiffness_divisor: 25.0  # s; in-plane frequencies / sqrt(s) = / 5, strains x 25 (~4e-6);
@@ -97,6 +97,11 @@ integrator:
   scaled_inplane_time_step_s: 3.125e-3    # 32 steps per 0.1 s control period: omega_max dt = 604 x 3.125e-3
                                           # = 1.89, 67 % of RK4's limit 2.83 (the thesis step: 1.51 = 53 %);
                                           # against 2.5e-3 the validation statistics do not move (docs/plant.md)
+  leapfrog_time_step_s: 5.555555555555556e-4  # 0.1 s / 180 (the lockstep period in whole steps). Leapfrog is
+                                # stable for omega_max dt < 2: omega_max = 3 019 rad/s (3 095 with every element
+                                # taut) gives 1.68-1.72, 86 % of the limit; stable in open loop at 5 A and
+                                # 1000 A m^2 (1.5 m corner) up to 6.25e-4 s. At the thesis step 5e-4 the graph runs
+                                # 20.3x instead of ~21.5x (docs/plant.md 10.1). Needs physics.structural_damping.
 
 equilibrium:
   tolerance_m: 1.0e-12          # Newton-Raphson |delta r|_max (epsilon unspecified in the thesis)

@@ -3,9 +3,10 @@
     sil bench plant [--json FILE] [--seconds S] [--repeats R]
     .venv/bin/python -m sim_node.plant.bench [--json FILE] [--seconds S]
 
-For each formulation (`integrator.formulation` = reference: thesis RK4 at 5e-4 s; scaled_inplane:
-docs/plant.md §10) it prints the real-time factor, µs per RK4 step, µs per particle-step
-(221 particles) and µs per force evaluation, and optionally writes them to JSON.
+For each formulation (`integrator.formulation` = reference: thesis RK4 at 5e-4 s; leapfrog, the
+default: the same model, kick-drift-kick at 0.1 s / 180; scaled_inplane: docs/plant.md §10) it prints the
+real-time factor, µs per step, µs per particle-step (221 particles) and µs per force evaluation,
+and optionally writes them to JSON. `speedup` is the default formulation's RTF over the reference's.
 
 Scenario: default membrane.yaml (gravity, dipole field, damping, bending on; i = 99.5 deg, 10 deg
 tilt), I = 1 A in every loop, m_b = (10, 0, 20) A m^2. The cost per step does not depend on the
@@ -29,7 +30,8 @@ import numpy as np
 from sim_node.plant.membrane_plant import MembranePlant
 from sim_node.plant_interface import ActuatorInput
 
-FORMULATIONS = ("reference", "scaled_inplane")
+FORMULATIONS = ("reference", "leapfrog", "scaled_inplane")
+DEFAULT = "leapfrog"
 
 
 def _build(formulation: str) -> tuple[MembranePlant, ActuatorInput, float, float]:
@@ -76,7 +78,7 @@ def run_benchmark(sim_seconds: float = 2.0, repeats: int = 3, rhs_calls: int = 2
             "simulated_s_per_repeat": sim_seconds,
             "repeats": repeats,
         }
-    out["speedup"] = out["scaled_inplane"]["real_time_factor"] / out["reference"]["real_time_factor"]
+    out["speedup"] = out[DEFAULT]["real_time_factor"] / out["reference"]["real_time_factor"]
     return out
 
 
@@ -97,7 +99,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"{x['us_per_particle_step']:>18.3f}{x['us_per_rhs']:>9.1f}{x['real_time_factor']:>8.1f}x"
         )
     print(
-        f"speed-up scaled_inplane / reference: {r['speedup']:.2f}x "
+        f"speed-up {DEFAULT} (default) / reference: {r['speedup']:.2f}x "
         f"(221 particles; {args.repeats} x {args.seconds} s simulated each; median)"
     )
     if args.json is not None:

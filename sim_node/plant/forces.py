@@ -17,7 +17,7 @@ Particles rigidly on the hub are not states: r = x_b + R rho, v = v_b + R (omega
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numba import njit
@@ -25,10 +25,12 @@ from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
+UIntArray = NDArray[np.uint64]
 
 FIELD_OFF = 0
 FIELD_DIPOLE = 1
 FIELD_UNIFORM = 2
+_ASIN_SERIES_MAX_SIN2 = 0.03**2  # bending joints: series for phi / sin(phi) below |sin(phi)| = 0.03
 
 
 class KernelModel(NamedTuple):
@@ -45,11 +47,24 @@ class KernelModel(NamedTuple):
     wire_stiffness: FloatArray
     wire_rest_length: FloatArray
     joint_nodes: IntArray
+    joint_wires: IntArray  # (n_j, 2): wire elements joint_nodes[:, 0:2] and [:, 1:3] (same direction)
     joint_stiffness: FloatArray
     joint_rest_angle: FloatArray
     free: IntArray
     attached: IntArray
+    # the membrane elements on unit-stride runs (membrane_stencil.py) and the kernel's scratch
+    stencil_plane_of: IntArray  # (n_p,)
+    stencil_runs: UIntArray  # (n_runs, 4): i0, j0, length, first slot
+    stencil_stiffness: FloatArray  # (n_slots,)
+    stencil_damping: FloatArray
+    stencil_rest_length: FloatArray
+    stencil_buckling_length: FloatArray
+    stencil_element_slot: IntArray  # (n_e,) slot of element e (element_* arrays -> stencil_* arrays)
+    work_planes: FloatArray  # (9, n_planes) scratch, see membrane_stencil.work_planes
+    work_slots: FloatArray  # (3, n_slots) scratch: force of each slot
+    work_segments: FloatArray  # (n_w, 4) scratch: unit vector and length of each wire element
     free_mass: FloatArray
+    free_inverse_mass: FloatArray  # 1 / free_mass (the same float as dividing inside the loop)
     attached_offset: FloatArray  # (n_a, 3) body axes, from the hub CM
     hub_mass: float
     hub_inertia: FloatArray  # (3, 3)
@@ -70,6 +85,27 @@ class KernelModel(NamedTuple):
 
 def state_size(n_free: int) -> int:
     return 6 * n_free + 13
+
+
+def with_elements(model: KernelModel, **element_arrays: FloatArray) -> KernelModel:
+    """`model` with some of element_stiffness / element_damping / element_rest_length /
+    element_buckling_length replaced, and the stencil copies the force kernel reads kept equal."""
+    stencil_names = {
+        "element_stiffness": "stencil_stiffness",
+        "element_damping": "stencil_damping",
+        "element_rest_length": "stencil_rest_length",
+        "element_buckling_length": "stencil_buckling_length",
+    }
+    changes: dict[str, Any] = {}
+    for name, values in element_arrays.items():
+        if name not in stencil_names:
+            raise ValueError(f"{name} is not a membrane element array ({sorted(stencil_names)})")
+        values = np.ascontiguousarray(values, dtype=np.float64)
+        on_stencil = getattr(model, stencil_names[name]).copy()
+        on_stencil[model.stencil_element_slot] = values
+        changes[name] = values
+        changes[stencil_names[name]] = on_stencil
+    return model._replace(**changes)
 
 
 @njit(cache=True, error_model="numpy")
@@ -177,38 +213,75 @@ def fill_particles(y: FloatArray, model: KernelModel, pos: FloatArray, vel: Floa
 
 
 @njit(cache=True, error_model="numpy")
+def membrane_forces(
+    pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
+) -> None:
+    """Add the membrane line-element forces: tension-only spring with buckling plateau (3-8) and
+    damper (3-9), F = k max(l - l0, -l_cr) + c dl/dt along the element, on the stencil's runs."""
+    planes = model.work_planes
+    px, py, pz, vx, vy, vz = planes[0], planes[1], planes[2], planes[3], planes[4], planes[5]
+    fx, fy, fz = planes[6], planes[7], planes[8]
+    plane_of = model.stencil_plane_of
+    for p in range(plane_of.size):
+        q = plane_of[p]
+        px[q], py[q], pz[q] = pos[p, 0], pos[p, 1], pos[p, 2]
+        vx[q], vy[q], vz[q] = vel[p, 0], vel[p, 1], vel[p, 2]
+    fx[:] = 0.0
+    fy[:] = 0.0
+    fz[:] = 0.0
+    k, c = model.stencil_stiffness, model.stencil_damping
+    l0, lcr = model.stencil_rest_length, model.stencil_buckling_length
+    s0, s1, s2 = model.work_slots[0], model.work_slots[1], model.work_slots[2]
+    c_on = 1.0 if damping else 0.0
+    runs = model.stencil_runs  # unsigned: no negative-index wrap-around, so the loops vectorise
+    for r in range(runs.shape[0]):
+        i0, j0, n, first = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
+        for t in range(n):
+            i, j, e = i0 + t, j0 + t, first + t
+            dx0, dx1, dx2 = px[j] - px[i], py[j] - py[i], pz[j] - pz[i]
+            length = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
+            inv = 1.0 / length
+            d0, d1, d2 = dx0 * inv, dx1 * inv, dx2 * inv
+            stretch = length - l0[e]
+            plateau = -lcr[e]
+            f = k[e] * (stretch if stretch > plateau else plateau)
+            ldot = d0 * (vx[j] - vx[i]) + d1 * (vy[j] - vy[i]) + d2 * (vz[j] - vz[i])
+            f += (c_on * c[e]) * ldot
+            s0[e], s1[e], s2[e] = f * d0, f * d1, f * d2
+        for t in range(n):
+            i, e = i0 + t, first + t
+            fx[i] += s0[e]
+            fy[i] += s1[e]
+            fz[i] += s2[e]
+        for t in range(n):
+            j, e = j0 + t, first + t
+            fx[j] -= s0[e]
+            fy[j] -= s1[e]
+            fz[j] -= s2[e]
+    for p in range(plane_of.size):
+        q = plane_of[p]
+        frc[p, 0] += fx[q]
+        frc[p, 1] += fy[q]
+        frc[p, 2] += fz[q]
+
+
+@njit(cache=True, error_model="numpy")
 def structural_forces(
     pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
 ) -> None:
     """Add membrane (3-5)-(3-9), wire tension (3-16)-(3-17) and wire bending (3-18)-(3-24) forces."""
-    # membrane line elements: tension-only spring with buckling plateau (3-8) + damper (3-9)
-    for e in range(model.element_nodes.shape[0]):
-        i, j = model.element_nodes[e, 0], model.element_nodes[e, 1]
-        dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
-        length = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
-        inv = 1.0 / length
-        d0, d1, d2 = dx0 * inv, dx1 * inv, dx2 * inv
-        stretch = length - model.element_rest_length[e]
-        k = model.element_stiffness[e]
-        if stretch > -model.element_buckling_length[e]:
-            f = k * stretch
-        else:
-            f = -k * model.element_buckling_length[e]
-        if damping:
-            ldot = d0 * (vel[j, 0] - vel[i, 0]) + d1 * (vel[j, 1] - vel[i, 1]) + d2 * (vel[j, 2] - vel[i, 2])
-            f += model.element_damping[e] * ldot
-        frc[i, 0] += f * d0
-        frc[i, 1] += f * d1
-        frc[i, 2] += f * d2
-        frc[j, 0] -= f * d0
-        frc[j, 1] -= f * d1
-        frc[j, 2] -= f * d2
-    # wire axial springs E_w A_w (l - l0) / l0, no cut-off (3-17)
-    for e in range(model.wire_nodes.shape[0]):
+    membrane_forces(pos, vel, model, frc, damping)
+    # wire axial springs E_w A_w (l - l0) / l0, no cut-off (3-17); each segment's unit vector and
+    # length are kept for the bending joints, which are made of two consecutive segments
+    nw = model.wire_nodes.shape[0]
+    seg = model.work_segments
+    for e in range(nw):
         i, j = model.wire_nodes[e, 0], model.wire_nodes[e, 1]
         dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
         length = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
-        f = model.wire_stiffness[e] * (length - model.wire_rest_length[e]) / length
+        inv = 1.0 / length
+        seg[e, 0], seg[e, 1], seg[e, 2], seg[e, 3] = dx0 * inv, dx1 * inv, dx2 * inv, length
+        f = model.wire_stiffness[e] * (length - model.wire_rest_length[e]) * inv
         frc[i, 0] += f * dx0
         frc[i, 1] += f * dx1
         frc[i, 2] += f * dx2
@@ -221,32 +294,38 @@ def structural_forces(
     # E = k (phi - phi_0)^2 / 2; see docs/plant.md, bending-sign erratum), phi / sin(phi) guard
     for e in range(model.joint_nodes.shape[0]):
         a, b, c = model.joint_nodes[e, 0], model.joint_nodes[e, 1], model.joint_nodes[e, 2]
-        e10, e11, e12 = pos[b, 0] - pos[a, 0], pos[b, 1] - pos[a, 1], pos[b, 2] - pos[a, 2]
-        e20, e21, e22 = pos[c, 0] - pos[b, 0], pos[c, 1] - pos[b, 1], pos[c, 2] - pos[b, 2]
-        l1 = math.sqrt(e10 * e10 + e11 * e11 + e12 * e12)
-        l2 = math.sqrt(e20 * e20 + e21 * e21 + e22 * e22)
-        d10, d11, d12 = e10 / l1, e11 / l1, e12 / l1
-        d20, d21, d22 = e20 / l2, e21 / l2, e22 / l2
+        w1, w2 = model.joint_wires[e, 0], model.joint_wires[e, 1]
+        d10, d11, d12, l1 = seg[w1, 0], seg[w1, 1], seg[w1, 2], seg[w1, 3]
+        d20, d21, d22, l2 = seg[w2, 0], seg[w2, 1], seg[w2, 2], seg[w2, 3]
         cs = d10 * d20 + d11 * d21 + d12 * d22
         x0 = d11 * d22 - d12 * d21
         x1 = d12 * d20 - d10 * d22
         x2 = d10 * d21 - d11 * d20
-        sn = math.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
-        phi = math.atan2(sn, cs)
-        dphi = phi - model.joint_rest_angle[e]
-        if sn > 1e-9:
-            ratio = dphi / sn
-        elif cs > 0.0 and model.joint_rest_angle[e] == 0.0:
-            ratio = 1.0 + phi * phi / 6.0  # phi / sin(phi) near 0
+        sn2 = x0 * x0 + x1 * x1 + x2 * x2
+        rest = model.joint_rest_angle[e]
+        if rest == 0.0 and cs > 0.0 and sn2 < _ASIN_SERIES_MAX_SIN2:
+            # phi / sin(phi) = asin(x) / x, x = sin(phi) < 0.03: Taylor series to x^8, truncation
+            # below 2e-17 relative (the wire sides bend by ~1e-3 rad); saves atan2, sqrt, divide
+            ratio = 1.0 + sn2 * (1.0 / 6.0 + sn2 * (3.0 / 40.0 + sn2 * (5.0 / 112.0 + sn2 * (35.0 / 1152.0))))
         else:
-            ratio = 0.0  # bending direction undefined (folded back or straight with phi_0 != 0)
+            sn = math.sqrt(sn2)
+            phi = math.atan2(sn, cs)
+            dphi = phi - rest
+            if sn > 1e-9:
+                ratio = dphi / sn
+            elif cs > 0.0 and rest == 0.0:
+                ratio = 1.0 + phi * phi / 6.0  # phi / sin(phi) near 0
+            else:
+                ratio = 0.0  # bending direction undefined (folded back or straight with phi_0 != 0)
         g = model.joint_stiffness[e] * ratio
-        fc0 = g * (d10 - cs * d20) / l2
-        fc1 = g * (d11 - cs * d21) / l2
-        fc2 = g * (d12 - cs * d22) / l2
-        fa0 = -g * (d20 - cs * d10) / l1
-        fa1 = -g * (d21 - cs * d11) / l1
-        fa2 = -g * (d22 - cs * d12) / l1
+        g2 = g / l2
+        g1 = g / l1
+        fc0 = g2 * (d10 - cs * d20)
+        fc1 = g2 * (d11 - cs * d21)
+        fc2 = g2 * (d12 - cs * d22)
+        fa0 = -g1 * (d20 - cs * d10)
+        fa1 = -g1 * (d21 - cs * d11)
+        fa2 = -g1 * (d22 - cs * d12)
         frc[a, 0] += fa0
         frc[a, 1] += fa1
         frc[a, 2] += fa2
@@ -322,21 +401,40 @@ def rhs(
             frc[j, 1] += f1
             frc[j, 2] += f2
 
-    # free particles (3-3) with differential point-mass gravity (3-35)
+    # free particles (3-3) with differential point-mass gravity (3-35): g(r_ref + x) - g(r_ref)
+    # = [g(r_b) - g(r_ref)] (exact, at the hub CM r_b = r_ref + x_b) + [g(r_b + rho) - g(r_b)]
+    # expanded to second order in rho = x - x_b (|rho| < 11 m, so the omitted third-order term is
+    # ~1e-11 of the tidal term, 2e-16 m/s^2): no square root or division per particle.
     p0, p1, p2, r0, mu = r_ref[0], r_ref[1], r_ref[2], model.orbit_radius, model.mu
     gravity_on = model.gravity_on
-    free, free_mass = model.free, model.free_mass
-    g0, g1, g2 = 0.0, 0.0, 0.0
-    for k in range(nf):
+    gb0, gb1, gb2 = 0.0, 0.0, 0.0
+    t1, t2, u0, u1, u2 = 0.0, 0.0, 0.0, 0.0, 0.0
+    xb0, xb1, xb2 = y[ob], y[ob + 1], y[ob + 2]
+    if gravity_on:
+        gb0, gb1, gb2 = differential_gravity(xb0, xb1, xb2, p0, p1, p2, r0, mu)
+        rb0, rb1, rb2 = p0 + xb0, p1 + xb1, p2 + xb2
+        rb = math.sqrt(rb0 * rb0 + rb1 * rb1 + rb2 * rb2)
+        u0, u1, u2 = rb0 / rb, rb1 / rb, rb2 / rb
+        t1 = mu / (rb * rb * rb)  # mu / R^3
+        t2 = 1.5 * t1 / rb  # 3 mu / (2 R^4)
+    free, free_inverse_mass = model.free, model.free_inverse_mass
+    nfu = np.uint64(nf)  # unsigned: no wrap-around test in the loop
+    n3 = np.uint64(3 * nf)
+    for k in range(nfu):
         p = free[k]
-        inv_m = 1.0 / free_mass[k]
-        if gravity_on:
-            g0, g1, g2 = differential_gravity(y[3 * k], y[3 * k + 1], y[3 * k + 2], p0, p1, p2, r0, mu)
-        for c in range(3):
-            dy[3 * k + c] = y[3 * nf + 3 * k + c]
-        dy[3 * nf + 3 * k] = frc[p, 0] * inv_m + g0
-        dy[3 * nf + 3 * k + 1] = frc[p, 1] * inv_m + g1
-        dy[3 * nf + 3 * k + 2] = frc[p, 2] * inv_m + g2
+        inv_m = free_inverse_mass[k]
+        ix, iv = 3 * k, n3 + 3 * k
+        r0_, r1_, r2_ = y[ix] - xb0, y[ix + 1] - xb1, y[ix + 2] - xb2  # rho
+        xi = r0_ * u0 + r1_ * u1 + r2_ * u2
+        a = 3.0 * t1 * xi - t2 * (5.0 * xi * xi - (r0_ * r0_ + r1_ * r1_ + r2_ * r2_))
+        b = 2.0 * t2 * xi - t1
+        dy[ix] = y[iv]
+        dy[ix + 1] = y[iv + 1]
+        dy[ix + 2] = y[iv + 2]
+        # g = g_b - t1 (rho - 3 xi u) - t2 [(5 xi^2 - rho^2) u - 2 xi rho] = g_b + a u + b rho
+        dy[iv] = frc[p, 0] * inv_m + (gb0 + a * u0 + b * r0_)
+        dy[iv + 1] = frc[p, 1] * inv_m + (gb1 + a * u1 + b * r1_)
+        dy[iv + 2] = frc[p, 2] * inv_m + (gb2 + a * u2 + b * r2_)
 
     # hub: forces on the attached particles are transmitted as force and moment (3-36), (3-40)
     fh0 = 0.0
@@ -380,8 +478,7 @@ def rhs(
         tq[2] += kgg * (rb0 * ir1 - rb1 * ir0)
 
     # hub translation (3-36)
-    if gravity_on:
-        g0, g1, g2 = differential_gravity(y[ob], y[ob + 1], y[ob + 2], p0, p1, p2, r0, mu)
+    g0, g1, g2 = gb0, gb1, gb2
     inv_mh = 1.0 / model.hub_mass
     dy[ob] = y[ob + 3]
     dy[ob + 1] = y[ob + 4]

@@ -1,34 +1,35 @@
 """Selectable plant formulations (`integrator.formulation` in membrane.yaml; docs/plant.md §10).
 
 * ``reference``: the thesis model exactly as built by `geometry.build_geometry`, RK4 at
-  `integrator.time_step_s` (5e-4 s, Table 4-1).
+  `integrator.time_step_s` (5e-4 s, Table 4-1): four force evaluations per step.
+* ``leapfrog`` (the default): the same model, unchanged, integrated by kick-drift-kick (velocity
+  Verlet, `integrators.leapfrog_step`) at `integrator.leapfrog_time_step_s` (0.1 s / 180): ONE force
+  evaluation per step. Why it is the right scheme here: the step of an explicit method on this
+  model is set by the in-plane stiffness (omega_max = 3 019 rad/s, 3 095 with every element taut),
+  i.e. by the stability bound on the imaginary axis, and per force evaluation leapfrog's bound
+  (omega dt < 2) is 2.8 times RK4's (2.83 over four evaluations). It is second order, symplectic for
+  the conservative part (no numerical damping of the spin or of the membrane), and it changes no
+  constant of the model: the quasi-static in-plane stretching that the hub-driven Case 2 depends on
+  is the thesis's. Velocity-dependent forces (dampers, the gyroscopic torque) are evaluated at the
+  predicted end velocity, which keeps the step second order; the hub attitude is rotated exactly
+  with the half-step body rate. It needs the structural dampers (refused without them,
+  `parameters.LEAPFROG_MIN_DAMPING_RATIO`): undamped, the tension-only kink lets the symplectic step
+  pump energy into the stiff in-plane modes (docs/plant.md §10.1).
 * ``scaled_inplane``: the same particles, masses, hub, loads and slack/taut law, with the
   **in-plane axial stiffness** of every membrane line element and every wire element divided by
-  s = `integrator.scaled_inplane_stiffness_divisor`. RK4 at `integrator.scaled_inplane_time_step_s`.
+  s = `integrator.scaled_inplane_stiffness_divisor`, RK4 at `integrator.scaled_inplane_time_step_s`.
+  Faster than leapfrog, but it changes the physics where large out-of-plane deflection needs
+  in-plane stretching (Case 2 corner +55 %, Earth-pointing tilt mean +9 %, docs/plant.md §10).
+  Kept for comparison and for quick studies; not validated as reference-equivalent.
 
-What the scaling changes and keeps (force-strain curve of one element, F(δ) with δ = l - l0):
+What the scaling changes and keeps (force-strain curve of one element, F(delta), delta = l - l0):
 
-* taut branch F = (k/s) δ: the same tension needs s times the (tiny) strain. At the spinning
-  equilibrium the strain is ~1e-7 (reference) and ~6e-6 (s = 36); the equilibrium tensions are
-  fixed by statics (centrifugal load, relative stiffnesses unchanged), so they are the same;
-* slack branch F = -k l_cr: the **buckling load** P_cr = k l_cr is kept, i.e. l_cr is multiplied
-  by s. The force-strain curve is therefore the reference curve stretched by s along δ: the
-  same taut/slack set at equilibrium, the same slack plateau force, a continuous kink;
-* dampers follow the thesis's own rule (3-12), c = 2 zeta sqrt(k m_bar), applied to the scaled k:
-  c / sqrt(s), so every in-plane mode keeps its damping ratio zeta = 0.02 (an alternative that kept
-  c itself, i.e. zeta -> 0.1, matched the reference corner maximum worse in a 200 s Case 3 run:
-  0.307 m against 0.3665 m, vs 0.3664 m for the zeta-preserving rule);
-* wire bending joints, masses, hub, gravity, Lorentz force and the field are untouched;
-* consequence: every in-plane elastic frequency drops by sqrt(s) (3 019 -> 604 rad/s for the
-  stiffest one at s = 25), which moves the explicit RK4 limit from 9.6e-4 to ~4.8e-3 s (the step is
-  3.125e-3 s, 67 % of the RK4 limit, docs/plant.md §10), while the out-of-plane (tension-stiffened, T/l) and
-  attitude dynamics, 0.05-10 rad/s, are unchanged to the order of the strain while the deflection
-  stays small.
-* NOT kept exactly: when EM loads drive large out-of-plane deflection (tens of cm), the second-order
-  in-plane stretching it needs is resisted s times more softly. Those cases are chaotic; on their
-  statistics the default (s = 25) lies inside the reference's own ensemble for Case 3 and is ~9 %
-  more deflected / tilted on average in the Earth-pointing feed-forward case (docs/plant.md sec. 10,
-  tests/plant/test_plant_formulation.py). `scaled_inplane` is the default; `reference` is the thesis.
+* taut branch F = (k/s) delta: the same tension needs s times the (tiny) strain; the equilibrium
+  tensions are fixed by statics (centrifugal load, relative stiffnesses unchanged);
+* slack branch F = -k l_cr: the buckling load P_cr = k l_cr is kept, i.e. l_cr is multiplied by s;
+* dampers follow the thesis's own rule (3-12), c = 2 zeta sqrt(k m_bar), on the scaled k: c / sqrt(s);
+* every in-plane elastic frequency drops by sqrt(s) (3 019 -> 604 rad/s at s = 25), which moves the
+  explicit RK4 limit from 9.6e-4 to ~4.8e-3 s.
 """
 
 from __future__ import annotations
@@ -38,14 +39,16 @@ import dataclasses
 from sim_node.plant.geometry import PlantGeometry
 from sim_node.plant.parameters import PlantParameters
 
-FORMULATIONS = ("reference", "scaled_inplane")
+FORMULATIONS = ("reference", "leapfrog", "scaled_inplane")
 
 
 def time_step_s(params: PlantParameters) -> float:
-    """The fixed RK4 step of the selected formulation."""
+    """The fixed step of the selected formulation's integrator."""
     integ = params.integrator
     if integ.formulation == "scaled_inplane":
         return float(integ.scaled_inplane_time_step_s)
+    if integ.formulation == "leapfrog":
+        return float(integ.leapfrog_time_step_s)
     return float(integ.time_step_s)
 
 

@@ -124,3 +124,108 @@ def evaluate_rhs(
     for _ in range(n_repeat):
         rhs(t, y, dy, model, mtq, currents, pos, vel, frc)
     return dy
+
+
+@njit(cache=False, error_model="numpy")  # see module docstring
+def _rotate_by_body_rate(y: FloatArray, offset: int, h: float) -> None:
+    """q <- q (x) exp([omega h / 2]) with omega the body rate at y[offset + 4 : offset + 7]: the
+    exact attitude update for a body rate held over h (Hamilton, scalar last)."""
+    w0, w1, w2 = y[offset + 4], y[offset + 5], y[offset + 6]
+    wn = math.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
+    half_angle = 0.5 * wn * h
+    if wn > 0.0:
+        s = math.sin(half_angle) / wn
+    else:
+        s = 0.5 * h
+    px, py, pz, pw = s * w0, s * w1, s * w2, math.cos(half_angle)
+    qx, qy, qz, qw = y[offset], y[offset + 1], y[offset + 2], y[offset + 3]
+    y[offset] = qw * px + qx * pw + qy * pz - qz * py
+    y[offset + 1] = qw * py - qx * pz + qy * pw + qz * px
+    y[offset + 2] = qw * pz + qx * py - qy * px + qz * pw
+    y[offset + 3] = qw * pw - qx * px - qy * py - qz * pz
+
+
+@njit(cache=False, error_model="numpy")  # see module docstring
+def leapfrog_step(
+    t: float,
+    h: float,
+    y: FloatArray,
+    dy: FloatArray,
+    model: KernelModel,
+    mtq: FloatArray,
+    currents: FloatArray,
+    v_half: FloatArray,
+    pos: FloatArray,
+    vel: FloatArray,
+    frc: FloatArray,
+) -> None:
+    """One kick-drift-kick (velocity Verlet) step of y in place; `dy` holds dy/dt at (t, y) on entry
+    and at (t + h, y_new) on return (one force evaluation per step).
+
+    Velocities (particles, hub, hub body rate) get half a kick, positions and attitude drift a full
+    step with the half-step velocities, then the second half kick uses the force at the new
+    positions. Velocity-dependent terms (dampers, gyroscopic torque) in that force are evaluated at
+    the predicted end velocity v_half + h/2 a_n, which keeps the step second-order.
+    """
+    nf = model.free.size
+    ob = 6 * nf
+    half = 0.5 * h
+    n3 = np.uint64(3 * nf)  # unsigned indices: no wrap-around test, so the loops vectorise
+    # `v_half` keeps the half-step velocities while y holds the predicted end velocities
+    # v_half + h/2 a_n for the force evaluation (the velocity-dependent forces see them)
+    for i in range(n3):
+        iv = n3 + i
+        vh = y[iv] + half * dy[iv]  # kick
+        v_half[i] = vh
+        y[i] += h * vh  # drift
+        y[iv] = vh + half * dy[iv]  # predicted end velocity
+    for c in range(3):
+        vb = y[ob + 3 + c] + half * dy[ob + 3 + c]
+        wb = y[ob + 10 + c] + half * dy[ob + 10 + c]
+        v_half[n3 + c] = vb
+        v_half[n3 + 3 + c] = wb
+        y[ob + c] += h * vb
+        y[ob + 10 + c] = wb  # the attitude drifts with the half-step body rate
+    _rotate_by_body_rate(y, ob + 6, h)
+    _normalise_quaternion(y, ob + 6)
+    for c in range(3):
+        y[ob + 3 + c] = v_half[n3 + c] + half * dy[ob + 3 + c]
+        y[ob + 10 + c] = v_half[n3 + 3 + c] + half * dy[ob + 10 + c]
+    rhs(t + h, y, dy, model, mtq, currents, pos, vel, frc)
+    for i in range(n3):
+        y[n3 + i] = v_half[i] + half * dy[n3 + i]  # second half kick
+    for c in range(3):
+        y[ob + 3 + c] = v_half[n3 + c] + half * dy[ob + 3 + c]
+        y[ob + 10 + c] = v_half[n3 + 3 + c] + half * dy[ob + 10 + c]
+
+
+@njit(cache=False, error_model="numpy")  # see module docstring
+def leapfrog_advance(
+    y: FloatArray,
+    t0: float,
+    h: float,
+    n_steps: int,
+    h_last: float,
+    model: KernelModel,
+    mtq: FloatArray,
+    currents: FloatArray,
+    check_interval: int,
+) -> int:
+    """As rk4_advance, with leapfrog_step. The force at the start is evaluated afresh (the command
+    may have changed since the last call), so a call costs n_steps + 1 force evaluations."""
+    n = y.size
+    dy = np.empty(n)
+    v_half = np.empty(3 * model.free.size + 6)
+    pos = np.zeros((model.n_particles, 3))
+    vel = np.zeros((model.n_particles, 3))
+    frc = np.zeros((model.n_particles, 3))
+    rhs(t0, y, dy, model, mtq, currents, pos, vel, frc)
+    for s in range(n_steps):
+        leapfrog_step(t0 + s * h, h, y, dy, model, mtq, currents, v_half, pos, vel, frc)
+        if (s + 1) % check_interval == 0 and not _all_finite(y):
+            return STATUS_NON_FINITE
+    if h_last > 0.0:
+        leapfrog_step(t0 + n_steps * h, h_last, y, dy, model, mtq, currents, v_half, pos, vel, frc)
+    if not _all_finite(y):
+        return STATUS_NON_FINITE
+    return STATUS_OK

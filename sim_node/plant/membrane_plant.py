@@ -30,7 +30,8 @@ from sim_node.plant.forces import (
 from sim_node.plant.formulation import apply_formulation
 from sim_node.plant.formulation import time_step_s as formulation_time_step_s
 from sim_node.plant.geometry import PlantGeometry, build_geometry
-from sim_node.plant.integrators import STATUS_OK, evaluate_rhs, rk4_advance
+from sim_node.plant.integrators import STATUS_OK, evaluate_rhs, leapfrog_advance, rk4_advance
+from sim_node.plant.membrane_stencil import build_membrane_stencil, work_planes
 from sim_node.plant.parameters import (
     DEFAULT_PARAMS_PATH,
     PlantParameters,
@@ -40,6 +41,7 @@ from sim_node.plant.parameters import (
 from sim_node.plant_interface import ActuatorInput, PlantStateError, PlantTruth
 
 FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
 
 _FIELD_MODELS = {"off": FIELD_OFF, "dipole": FIELD_DIPOLE, "uniform": FIELD_UNIFORM}
 
@@ -67,12 +69,33 @@ def _rotation_about(axis: ArrayLike, angle_rad: float) -> FloatArray:
     return quat.to_matrix(quat.from_axis_angle(a, angle_rad))
 
 
+def joint_wire_elements(joint_nodes: IntArray, wire_nodes: IntArray) -> IntArray:
+    """For each bending joint (a, b, c) the wire elements a -> b and b -> c (n_j, 2)."""
+    index = {(int(i), int(j)): e for e, (i, j) in enumerate(wire_nodes)}
+    out = np.empty((joint_nodes.shape[0], 2), dtype=np.int64)
+    for k, (a, b, c) in enumerate(joint_nodes):
+        try:
+            out[k] = index[(int(a), int(b))], index[(int(b), int(c))]
+        except KeyError as e:
+            raise ValueError(f"bending joint {k} ({a}, {b}, {c}) is not two consecutive wire elements") from e
+    return out
+
+
 def build_kernel_model(params: PlantParameters, geometry: PlantGeometry) -> KernelModel:
     """Flatten geometry + environment into the numba `KernelModel`."""
     orbit, field = params.orbit, params.field
     axes = orbit_plane_axes_eci(math.radians(orbit.inclination_deg), math.radians(orbit.raan_deg))
     sign = 1.0 if field.dipole_sign == "thesis" else -1.0
     inertia = np.ascontiguousarray(geometry.hub_inertia_kg_m2, dtype=np.float64)
+    stencil = build_membrane_stencil(
+        params.membrane.cells_per_side,
+        geometry.particle_count,
+        geometry.element_nodes,
+        geometry.element_stiffness_n_m,
+        geometry.element_damping_n_s_m,
+        geometry.element_rest_length_m,
+        geometry.element_buckling_length_m,
+    )
     return KernelModel(
         n_particles=geometry.particle_count,
         element_nodes=np.ascontiguousarray(geometry.element_nodes),
@@ -85,11 +108,23 @@ def build_kernel_model(params: PlantParameters, geometry: PlantGeometry) -> Kern
         wire_stiffness=np.ascontiguousarray(geometry.wire_stiffness_n_m, dtype=np.float64),
         wire_rest_length=geometry.wire_rest_length_m.copy(),
         joint_nodes=np.ascontiguousarray(geometry.joint_nodes),
+        joint_wires=joint_wire_elements(geometry.joint_nodes, geometry.wire_nodes),
         joint_stiffness=np.ascontiguousarray(geometry.joint_stiffness_n_m_rad, dtype=np.float64),
         joint_rest_angle=geometry.joint_rest_angle_rad.copy(),
         free=geometry.free.copy(),
         attached=geometry.attached.copy(),
+        stencil_plane_of=stencil.plane_of,
+        stencil_runs=stencil.runs,
+        stencil_stiffness=stencil.stiffness,
+        stencil_damping=stencil.damping,
+        stencil_rest_length=stencil.rest_length,
+        stencil_buckling_length=stencil.buckling_length,
+        stencil_element_slot=stencil.element_slot,
+        work_planes=work_planes(stencil),
+        work_slots=np.zeros((3, stencil.stiffness.size)),
+        work_segments=np.zeros((geometry.wire_nodes.shape[0], 4)),
         free_mass=np.ascontiguousarray(geometry.free_mass_kg),
+        free_inverse_mass=np.ascontiguousarray(1.0 / geometry.free_mass_kg),
         attached_offset=np.ascontiguousarray(geometry.attached_offset_body),
         hub_mass=float(geometry.hub_mass_kg),
         hub_inertia=inertia,
@@ -143,6 +178,7 @@ class MembranePlant:
         self.formulation: str = params.integrator.formulation
         self._model = build_kernel_model(params, self.geometry)
         self._dt = formulation_time_step_s(params)
+        self._advance = leapfrog_advance if self.formulation == "leapfrog" else rk4_advance
         self._check = params.integrator.finite_check_interval_steps
         init = params.initial
         self.equilibrium: SpinningEquilibrium = solve_spinning_equilibrium(
@@ -284,7 +320,7 @@ class MembranePlant:
         if h_last < 1e-9 * self._dt:
             h_last = 0.0
         y = self._state.copy()
-        status = rk4_advance(
+        status = self._advance(
             y, self._time_s, self._dt, n_steps, h_last, self._model, mtq, currents, self._check
         )
         if status != STATUS_OK:
@@ -298,7 +334,7 @@ class MembranePlant:
     def warm_up(self) -> None:
         """Compile the integrator now (~1.7 s once per process) instead of inside the first step."""
         y = self._state.copy()
-        rk4_advance(y, self._time_s, self._dt, 0, 0.0, self._model, np.zeros(3), np.zeros(self._n_loops), 1)
+        self._advance(y, self._time_s, self._dt, 0, 0.0, self._model, np.zeros(3), np.zeros(self._n_loops), 1)
 
     def truth(self) -> PlantTruth:
         y = self._state

@@ -112,11 +112,12 @@ class InitialStateParams:
 @dataclass(frozen=True)
 class IntegratorParams:
     method: str  # "rk4"
-    formulation: str  # "reference" (thesis, dt = time_step_s) | "scaled_inplane" (see formulation.py)
+    formulation: str  # "reference" (thesis RK4) | "leapfrog" (default) | "scaled_inplane" (formulation.py)
     time_step_s: float  # reference step (Table 4-1)
     finite_check_interval_steps: int
     scaled_inplane_stiffness_divisor: float  # s: in-plane axial stiffnesses k / s (scaled_inplane only)
     scaled_inplane_time_step_s: float  # RK4 step used by the scaled_inplane formulation
+    leapfrog_time_step_s: float  # kick-drift-kick step of the leapfrog formulation (thesis model)
 
 
 @dataclass(frozen=True)
@@ -147,8 +148,12 @@ _CHOICES = {
     "field.dipole_sign": ("thesis", "physical"),
     "initial.base_attitude": ("orbit_plane", "lvlh"),
     "integrator.method": ("rk4",),
-    "integrator.formulation": ("reference", "scaled_inplane"),
+    "integrator.formulation": ("reference", "leapfrog", "scaled_inplane"),
 }
+
+# leapfrog (formulation.py) is validated only with the structural dampers on: undamped, the tension-only
+# kink lets a symplectic step pump energy into the stiff in-plane modes (docs/plant.md sec. 10).
+LEAPFROG_MIN_DAMPING_RATIO = 0.005
 
 _POSITIVE = (
     "membrane.side_m",
@@ -171,6 +176,7 @@ _POSITIVE = (
     "integrator.time_step_s",
     "integrator.finite_check_interval_steps",
     "integrator.scaled_inplane_time_step_s",
+    "integrator.leapfrog_time_step_s",
     "equilibrium.tolerance_m",
     "equilibrium.max_iterations",
 )
@@ -200,6 +206,15 @@ def _validate(params: PlantParameters) -> None:
         raise ParameterError("integrator.scaled_inplane_stiffness_divisor: must be >= 1")
     if params.membrane.damping_ratio < 0:
         raise ParameterError("membrane.damping_ratio: must be >= 0")
+    damped = params.physics.structural_damping and params.membrane.damping_ratio >= LEAPFROG_MIN_DAMPING_RATIO
+    if params.integrator.formulation == "leapfrog" and not damped:
+        raise ParameterError(
+            "integrator.formulation: 'leapfrog' needs physics.structural_damping on and "
+            f"membrane.damping_ratio >= {LEAPFROG_MIN_DAMPING_RATIO} "
+            f"(got {params.physics.structural_damping}, {params.membrane.damping_ratio}): without "
+            "damping the tension-only kink pumps energy into the in-plane modes under a symplectic "
+            "step (docs/plant.md sec. 10); use integrator.formulation: reference"
+        )
     if params.membrane.buckling_coefficient_g < 0:
         raise ParameterError("membrane.buckling_coefficient_g: must be >= 0")
     if any(v <= 0 for v in params.hub.inertia_diag_kg_m2):

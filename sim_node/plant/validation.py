@@ -16,7 +16,7 @@ of objects with keys id, quantity, thesis, ours, tolerance, pass, note.
 
 Run lengths are not given by the thesis (notes §11.4); the full set uses 3 300 s (the one run
 length the thesis states, §5.3), `--quick` uses 300-600 s. Long cases use the formulation given by
-`--formulation` (default: scaled_inplane, which `tests/plant/test_plant_formulation.py` checks
+`--formulation` (default: leapfrog, the plant's default, which `tests/plant/test_plant_formulation.py` checks
 against the reference); the row's note says which. No parameter is tuned to any thesis number.
 """
 
@@ -41,7 +41,7 @@ from sim_node.plant_interface import ActuatorInput
 
 FloatArray = NDArray[np.float64]
 CORNER = 0  # particle index of P_{1,1} (grid corner at (-7.5, -7.5))
-FAST = "scaled_inplane"
+FAST = "leapfrog"  # the default formulation (formulation.py)
 
 
 @dataclass
@@ -598,7 +598,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--cases", default=None, help="comma-separated ids, e.g. V1,V2,V26 (default: all)")
     parser.add_argument("--json", type=Path, default=None)
     parser.add_argument("--quick", action="store_true", help="short runs (300-600 s)")
-    parser.add_argument("--formulation", default=FAST, choices=("reference", FAST))
+    parser.add_argument("--formulation", default=FAST, choices=("reference", FAST, "scaled_inplane"))
     parser.add_argument("--seconds", type=float, default=None, help="override every run length")
     args = parser.parse_args(argv)
     cases = [c.strip().upper() for c in args.cases.split(",")] if args.cases else None

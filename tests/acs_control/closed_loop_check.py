@@ -201,7 +201,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dt", type=float, default=0.5)
     ap.add_argument("--unlimited", action="store_true")
     ap.add_argument("--log-every", type=float, default=100.0)
-    ap.add_argument("--formulation", choices=["reference", "scaled_inplane"], default="reference")
+    ap.add_argument("--formulation", choices=["reference", "leapfrog", "scaled_inplane"], default="reference")
     ap.add_argument("--acs-yaml", action="store_true", help="start from acs.yaml's control block and limits")
     ap.add_argument("--set", default=None, help="JSON control-parameter fragment merged on top")
     ap.add_argument("--trace", default=None, help="save a per-step trace to this .npz file")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim_node.plant.forces import elastic_energy, structural_forces
+from sim_node.plant.forces import elastic_energy, structural_forces, with_elements
 from sim_node.plant.membrane_plant import MembranePlant
 
 
@@ -36,8 +36,8 @@ def _check_gradient(model, pos: np.ndarray, nodes: list[int], step: float, rtol:
 
 def test_bending_force_is_restoring_gradient(plant: MembranePlant) -> None:
     m = plant.kernel_model
-    bending_only = m._replace(
-        element_stiffness=np.zeros_like(m.element_stiffness), wire_stiffness=np.zeros_like(m.wire_stiffness)
+    bending_only = with_elements(m, element_stiffness=np.zeros_like(m.element_stiffness))._replace(
+        wire_stiffness=np.zeros_like(m.wire_stiffness)
     )
     corner = int(plant.geometry.joint_nodes[np.argmax(plant.geometry.joint_rest_angle_rad), 1])
     straight = int(plant.geometry.joint_nodes[1, 1])
@@ -47,7 +47,9 @@ def test_bending_force_is_restoring_gradient(plant: MembranePlant) -> None:
 def test_spring_forces_are_energy_gradient(plant: MembranePlant) -> None:
     """Linear branch everywhere (l_cr made huge) so that finite differences never straddle the 3 nm kink."""
     m = plant.kernel_model
-    no_kink = m._replace(bending_on=False, element_buckling_length=np.ones_like(m.element_buckling_length))
+    no_kink = with_elements(m, element_buckling_length=np.ones_like(m.element_buckling_length))._replace(
+        bending_on=False
+    )
     free_nodes = [int(n) for n in plant.geometry.free[[0, 50, 120, 200]]]
     _check_gradient(no_kink, _perturbed(plant), free_nodes, 1e-7, 1e-6)
 

@@ -12,8 +12,14 @@ from sim_node.plant_interface import ActuatorInput, PlantStateError
 
 NUTATION_BODY = (0.002, 0.0, 0.0)  # rad/s added to the 0.1 rad/s spin: excites membrane motion
 
-# isolated-physics switches: no gravity, no field, no damping
-QUIET = {"physics.gravity": False, "field.model": "off", "physics.structural_damping": False}
+# isolated-physics switches: no gravity, no field, no damping; the thesis integrator (RK4): without
+# dampers the default leapfrog is refused (tension-only kink, docs/plant.md sec. 10)
+QUIET = {
+    "physics.gravity": False,
+    "field.model": "off",
+    "physics.structural_damping": False,
+    "integrator.formulation": "reference",
+}
 
 
 def _command(mtq: tuple[float, float, float] = (0.0, 0.0, 0.0), current: float = 0.0) -> ActuatorInput:
@@ -32,8 +38,9 @@ def test_conservation_without_gravity_field_damping() -> None:
     assert float(np.abs(truth.membrane_positions_body[:, 2]).max()) > 0.05  # the membrane did move
 
 
-def test_damping_dissipates_monotonically() -> None:
-    overrides = dict(QUIET, **{"physics.structural_damping": True})
+@pytest.mark.parametrize("formulation", ["reference", "leapfrog"])
+def test_damping_dissipates_monotonically(formulation: str) -> None:
+    overrides = dict(QUIET, **{"physics.structural_damping": True, "integrator.formulation": formulation})
     plant = MembranePlant.from_yaml(overrides=overrides, initial_angular_velocity_offset_body=NUTATION_BODY)
     energies = [plant.truth().energy_j]
     for _ in range(40):
@@ -42,6 +49,32 @@ def test_damping_dissipates_monotonically() -> None:
     steps = np.diff(energies)
     assert float(steps.max()) <= 1e-12 * energies[0]  # non-increasing (round-off allowance)
     assert energies[-1] < energies[0]
+
+
+def test_leapfrog_conserves_momentum_and_dissipates_like_the_reference() -> None:
+    """Damped, no gravity or field, nutation: angular momentum is conserved (internal forces only)
+    and the energy decays as in RK4 (measured over 200 s: -2.235e-5 vs -2.208e-5 of E)."""
+    runs = {}
+    for formulation in ("reference", "leapfrog"):
+        overrides = dict(QUIET, **{"physics.structural_damping": True, "integrator.formulation": formulation})
+        plant = MembranePlant.from_yaml(
+            overrides=overrides, initial_angular_velocity_offset_body=NUTATION_BODY
+        )
+        e0, h0 = plant.truth().energy_j, plant.angular_momentum_eci()
+        plant.advance(60.0, _command())
+        dh = float(np.linalg.norm(plant.angular_momentum_eci() - h0)) / float(np.linalg.norm(h0))
+        runs[formulation] = (plant.truth().energy_j - e0) / e0, dh
+    (de_ref, _), (de_lf, dh_lf) = runs["reference"], runs["leapfrog"]
+    assert dh_lf < 1e-11
+    assert de_ref < 0 and abs(de_lf / de_ref - 1.0) < 0.05
+
+
+def test_leapfrog_without_damping_is_refused_with_the_reason() -> None:
+    from sim_node.plant.parameters import ParameterError
+
+    for overrides in ({"physics.structural_damping": False}, {"membrane.damping_ratio": 0.001}):
+        with pytest.raises(ParameterError, match=r"leapfrog.*needs physics.structural_damping.*reference"):
+            MembranePlant.from_yaml(overrides=overrides)
 
 
 @pytest.fixture(scope="module")

@@ -11,7 +11,12 @@ from sim_node.plant_interface import ActuatorInput
 ZERO = ActuatorInput(mtq_dipole_body=np.zeros(3), loop_currents=np.zeros(4))
 
 # isolated-physics switches: no gravity, no field, no damping
-QUIET = {"physics.gravity": False, "field.model": "off", "physics.structural_damping": False}
+QUIET = {
+    "physics.gravity": False,
+    "field.model": "off",
+    "physics.structural_damping": False,
+    "integrator.formulation": "reference",  # undamped: the thesis integrator (docs/plant.md sec. 10)
+}
 
 
 @pytest.mark.slow

@@ -53,6 +53,9 @@ def test_set_overrides_with_types() -> None:
         (["sensors.gyro.rate_hz=true"], "bad value for 'sensors.gyro.rate_hz'"),
         (["orbit=3"], "bad value for 'orbit'"),
         (["novalue"], "--set expects key=value"),
+        (["plant.integrator.formulation=euler"], "plant.integrator.formulation: 'euler' is not one of"),
+        (["plant.physics.structural_damping=false"], "plant.integrator.formulation: 'leapfrog' needs"),
+        (["plant.integrator.leapfrog_time_step_s=0"], "plant.integrator.leapfrog_time_step_s: must be"),
     ],
 )
 def test_bad_input_names_the_key(sets: list[str], message: str) -> None:
