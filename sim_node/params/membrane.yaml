@@ -97,11 +97,10 @@ integrator:
   scaled_inplane_time_step_s: 3.125e-3    # 32 steps per 0.1 s control period: omega_max dt = 604 x 3.125e-3
                                           # = 1.89, 67 % of RK4's limit 2.83 (the thesis step: 1.51 = 53 %);
                                           # against 2.5e-3 the validation statistics do not move (docs/plant.md)
-  leapfrog_time_step_s: 5.555555555555556e-4  # 0.1 s / 180 (the lockstep period in whole steps). Leapfrog is
-                                # stable for omega_max dt < 2: omega_max = 3 019 rad/s (3 095 with every element
-                                # taut) gives 1.68-1.72, 86 % of the limit; stable in open loop at 5 A and
-                                # 1000 A m^2 (1.5 m corner) up to 6.25e-4 s. At the thesis step 5e-4 the graph runs
-                                # 20.3x instead of ~21.5x (docs/plant.md 10.1). Needs physics.structural_damping.
+  leapfrog_time_step_s: 5.0e-4  # the thesis step (200 per 0.1 s lockstep period). Leapfrog is stable for
+                                # omega_max dt < 2: omega_max = 3 019 rad/s (3 095 with every element taut) gives
+                                # 1.51-1.55, 77 % of the limit; stable in open loop at 5 A and 1000 A m^2 (1.5 m
+                                # corner) up to 6.25e-4 s. Needs physics.structural_damping (docs/plant.md 10.1).
 
 equilibrium:
   tolerance_m: 1.0e-12          # Newton-Raphson |delta r|_max (epsilon unspecified in the thesis)

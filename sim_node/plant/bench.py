@@ -4,7 +4,7 @@
     .venv/bin/python -m sim_node.plant.bench [--json FILE] [--seconds S]
 
 For each formulation (`integrator.formulation` = reference: thesis RK4 at 5e-4 s; leapfrog, the
-default: the same model, kick-drift-kick at 0.1 s / 180; scaled_inplane: docs/plant.md §10) it prints the
+default: the same model, kick-drift-kick at 5e-4 s; scaled_inplane: docs/plant.md §10) it prints the
 real-time factor, µs per step, µs per particle-step (221 particles) and µs per force evaluation,
 and optionally writes them to JSON. `speedup` is the default formulation's RTF over the reference's.
 

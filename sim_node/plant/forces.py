@@ -60,6 +60,10 @@ class KernelModel(NamedTuple):
     stencil_rest_length: FloatArray
     stencil_buckling_length: FloatArray
     stencil_element_slot: IntArray  # (n_e,) slot of element e (element_* arrays -> stencil_* arrays)
+    free_plane: IntArray  # (n_f,) plane index of free particle k
+    attached_plane: IntArray  # (n_a,) plane index of attached particle k
+    wire_plane_nodes: IntArray  # (n_w, 2) wire_nodes as plane indices
+    joint_plane_nodes: IntArray  # (n_j, 3) joint_nodes as plane indices
     work_planes: FloatArray  # (9, n_planes) scratch, see membrane_stencil.work_planes
     work_slots: FloatArray  # (3, n_slots) scratch: force of each slot
     work_segments: FloatArray  # (n_w, 4) scratch: unit vector and length of each wire element
@@ -213,22 +217,36 @@ def fill_particles(y: FloatArray, model: KernelModel, pos: FloatArray, vel: Floa
 
 
 @njit(cache=True, error_model="numpy")
-def membrane_forces(
-    pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
-) -> None:
-    """Add the membrane line-element forces: tension-only spring with buckling plateau (3-8) and
-    damper (3-9), F = k max(l - l0, -l_cr) + c dl/dt along the element, on the stencil's runs."""
+def _planes_from_particles(pos: FloatArray, vel: FloatArray, model: KernelModel) -> None:
+    """Copy (n_p, 3) positions and velocities onto the work planes and zero the force planes."""
     planes = model.work_planes
-    px, py, pz, vx, vy, vz = planes[0], planes[1], planes[2], planes[3], planes[4], planes[5]
-    fx, fy, fz = planes[6], planes[7], planes[8]
     plane_of = model.stencil_plane_of
     for p in range(plane_of.size):
         q = plane_of[p]
-        px[q], py[q], pz[q] = pos[p, 0], pos[p, 1], pos[p, 2]
-        vx[q], vy[q], vz[q] = vel[p, 0], vel[p, 1], vel[p, 2]
-    fx[:] = 0.0
-    fy[:] = 0.0
-    fz[:] = 0.0
+        for c in range(3):
+            planes[c, q] = pos[p, c]
+            planes[3 + c, q] = vel[p, c]
+    planes[6:9, :] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _add_plane_forces(model: KernelModel, frc: FloatArray) -> None:
+    planes = model.work_planes
+    plane_of = model.stencil_plane_of
+    for p in range(plane_of.size):
+        q = plane_of[p]
+        frc[p, 0] += planes[6, q]
+        frc[p, 1] += planes[7, q]
+        frc[p, 2] += planes[8, q]
+
+
+@njit(cache=True, error_model="numpy")
+def _membrane_runs(model: KernelModel, damping: bool) -> None:
+    """Membrane line elements on the filled planes, added to the force planes: tension-only spring
+    with buckling plateau (3-8) and damper (3-9), F = k max(l - l0, -l_cr) + c dl/dt along d."""
+    planes = model.work_planes
+    px, py, pz, vx, vy, vz = planes[0], planes[1], planes[2], planes[3], planes[4], planes[5]
+    fx, fy, fz = planes[6], planes[7], planes[8]
     k, c = model.stencil_stiffness, model.stencil_damping
     l0, lcr = model.stencil_rest_length, model.stencil_buckling_length
     s0, s1, s2 = model.work_slots[0], model.work_slots[1], model.work_slots[2]
@@ -258,42 +276,49 @@ def membrane_forces(
             fx[j] -= s0[e]
             fy[j] -= s1[e]
             fz[j] -= s2[e]
-    for p in range(plane_of.size):
-        q = plane_of[p]
-        frc[p, 0] += fx[q]
-        frc[p, 1] += fy[q]
-        frc[p, 2] += fz[q]
 
 
 @njit(cache=True, error_model="numpy")
-def structural_forces(
-    pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
-) -> None:
-    """Add membrane (3-5)-(3-9), wire tension (3-16)-(3-17) and wire bending (3-18)-(3-24) forces."""
-    membrane_forces(pos, vel, model, frc, damping)
+def _wire_forces(model: KernelModel, b_eci: FloatArray, loop_currents: FloatArray, lorentz: bool) -> None:
+    """Wire tension (3-16)-(3-17), bending (3-18)-(3-24) and, if `lorentz`, the Lorentz force
+    (3-26)-(3-27) on the filled planes, added to the force planes."""
+    planes = model.work_planes
+    px, py, pz = planes[0], planes[1], planes[2]
+    fx, fy, fz = planes[6], planes[7], planes[8]
     # wire axial springs E_w A_w (l - l0) / l0, no cut-off (3-17); each segment's unit vector and
     # length are kept for the bending joints, which are made of two consecutive segments
-    nw = model.wire_nodes.shape[0]
+    nw = model.wire_plane_nodes.shape[0]
     seg = model.work_segments
+    b0, b1, b2 = b_eci[0], b_eci[1], b_eci[2]
     for e in range(nw):
-        i, j = model.wire_nodes[e, 0], model.wire_nodes[e, 1]
-        dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
+        i, j = model.wire_plane_nodes[e, 0], model.wire_plane_nodes[e, 1]
+        dx0, dx1, dx2 = px[j] - px[i], py[j] - py[i], pz[j] - pz[i]
         length = math.sqrt(dx0 * dx0 + dx1 * dx1 + dx2 * dx2)
         inv = 1.0 / length
         seg[e, 0], seg[e, 1], seg[e, 2], seg[e, 3] = dx0 * inv, dx1 * inv, dx2 * inv, length
         f = model.wire_stiffness[e] * (length - model.wire_rest_length[e]) * inv
-        frc[i, 0] += f * dx0
-        frc[i, 1] += f * dx1
-        frc[i, 2] += f * dx2
-        frc[j, 0] -= f * dx0
-        frc[j, 1] -= f * dx1
-        frc[j, 2] -= f * dx2
+        fx[i] += f * dx0
+        fy[i] += f * dx1
+        fz[i] += f * dx2
+        fx[j] -= f * dx0
+        fy[j] -= f * dx1
+        fz[j] -= f * dx2
+        if lorentz:
+            # (I/2) l d_I x B to each end node of the element (3-26)-(3-27)
+            h = 0.5 * loop_currents[model.wire_loop[e]]
+            l0_, l1_, l2_ = h * (dx1 * b2 - dx2 * b1), h * (dx2 * b0 - dx0 * b2), h * (dx0 * b1 - dx1 * b0)
+            fx[i] += l0_
+            fy[i] += l1_
+            fz[i] += l2_
+            fx[j] += l0_
+            fy[j] += l1_
+            fz[j] += l2_
     if not model.bending_on:
         return
     # wire bending: rotational spring E_w J_w / l0 at each joint, restoring sign (gradient of
     # E = k (phi - phi_0)^2 / 2; see docs/plant.md, bending-sign erratum), phi / sin(phi) guard
-    for e in range(model.joint_nodes.shape[0]):
-        a, b, c = model.joint_nodes[e, 0], model.joint_nodes[e, 1], model.joint_nodes[e, 2]
+    for e in range(model.joint_plane_nodes.shape[0]):
+        a, b, c = model.joint_plane_nodes[e, 0], model.joint_plane_nodes[e, 1], model.joint_plane_nodes[e, 2]
         w1, w2 = model.joint_wires[e, 0], model.joint_wires[e, 1]
         d10, d11, d12, l1 = seg[w1, 0], seg[w1, 1], seg[w1, 2], seg[w1, 3]
         d20, d21, d22, l2 = seg[w2, 0], seg[w2, 1], seg[w2, 2], seg[w2, 3]
@@ -326,15 +351,36 @@ def structural_forces(
         fa0 = -g1 * (d20 - cs * d10)
         fa1 = -g1 * (d21 - cs * d11)
         fa2 = -g1 * (d22 - cs * d12)
-        frc[a, 0] += fa0
-        frc[a, 1] += fa1
-        frc[a, 2] += fa2
-        frc[c, 0] += fc0
-        frc[c, 1] += fc1
-        frc[c, 2] += fc2
-        frc[b, 0] -= fa0 + fc0
-        frc[b, 1] -= fa1 + fc1
-        frc[b, 2] -= fa2 + fc2
+        fx[a] += fa0
+        fy[a] += fa1
+        fz[a] += fa2
+        fx[c] += fc0
+        fy[c] += fc1
+        fz[c] += fc2
+        fx[b] -= fa0 + fc0
+        fy[b] -= fa1 + fc1
+        fz[b] -= fa2 + fc2
+
+
+@njit(cache=True, error_model="numpy")
+def membrane_forces(
+    pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
+) -> None:
+    """Add the membrane line-element forces (3-8), (3-9) of particles at pos / vel to frc."""
+    _planes_from_particles(pos, vel, model)
+    _membrane_runs(model, damping)
+    _add_plane_forces(model, frc)
+
+
+@njit(cache=True, error_model="numpy")
+def structural_forces(
+    pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
+) -> None:
+    """Add membrane (3-5)-(3-9), wire tension (3-16)-(3-17) and wire bending (3-18)-(3-24) forces."""
+    _planes_from_particles(pos, vel, model)
+    _membrane_runs(model, damping)
+    _wire_forces(model, np.zeros(3), np.zeros(1), False)
+    _add_plane_forces(model, frc)
 
 
 @njit(cache=True, error_model="numpy")
@@ -368,38 +414,62 @@ def rhs(
     vel: FloatArray,
     frc: FloatArray,
 ) -> None:
-    """dy/dt of the whole plant (3-3), (3-36)-(3-40), (3-43); pos/vel/frc are work buffers (n_p, 3)."""
+    """dy/dt of the whole plant (3-3), (3-36)-(3-40), (3-43).
+
+    Works on the model's planes (membrane_stencil.py): particle positions and velocities are
+    written there straight from y, every internal and Lorentz force is summed there. pos / vel /
+    frc are not used (kept for the integrators' call signature).
+    """
     nf = model.free.size
     ob = 6 * nf
-    rot = fill_particles(y, model, pos, vel)
-    frc[:, :] = 0.0
-    structural_forces(pos, vel, model, frc, model.damping_on)
+    planes = model.work_planes
+    px, py, pz, vx, vy, vz = planes[0], planes[1], planes[2], planes[3], planes[4], planes[5]
+    fx, fy, fz = planes[6], planes[7], planes[8]
+    free_plane = model.free_plane
+    # free particles onto the planes; the system CM relative to r_ref in the same pass
+    mass_total = model.hub_mass
+    xc0, xc1, xc2 = model.hub_mass * y[ob], model.hub_mass * y[ob + 1], model.hub_mass * y[ob + 2]
+    n3 = 3 * nf
+    for k in range(nf):
+        q = free_plane[k]
+        x0, x1, x2 = y[3 * k], y[3 * k + 1], y[3 * k + 2]
+        px[q], py[q], pz[q] = x0, x1, x2
+        vx[q], vy[q], vz[q] = y[n3 + 3 * k], y[n3 + 3 * k + 1], y[n3 + 3 * k + 2]
+        mk = model.free_mass[k]
+        mass_total += mk
+        xc0 += mk * x0
+        xc1 += mk * x1
+        xc2 += mk * x2
+    # particles rigidly on the hub: r = x_b + R rho, v = v_b + omega x R rho
+    rot = attitude_matrix(y[ob + 6], y[ob + 7], y[ob + 8], y[ob + 9])
+    wb0, wb1, wb2 = y[ob + 10], y[ob + 11], y[ob + 12]
+    w0 = rot[0, 0] * wb0 + rot[0, 1] * wb1 + rot[0, 2] * wb2
+    w1 = rot[1, 0] * wb0 + rot[1, 1] * wb1 + rot[1, 2] * wb2
+    w2 = rot[2, 0] * wb0 + rot[2, 1] * wb1 + rot[2, 2] * wb2
+    attached_plane = model.attached_plane
+    for k in range(attached_plane.size):
+        q = attached_plane[k]
+        a0, a1, a2 = model.attached_offset[k, 0], model.attached_offset[k, 1], model.attached_offset[k, 2]
+        r0 = rot[0, 0] * a0 + rot[0, 1] * a1 + rot[0, 2] * a2
+        r1 = rot[1, 0] * a0 + rot[1, 1] * a1 + rot[1, 2] * a2
+        r2 = rot[2, 0] * a0 + rot[2, 1] * a1 + rot[2, 2] * a2
+        px[q], py[q], pz[q] = y[ob] + r0, y[ob + 1] + r1, y[ob + 2] + r2
+        vx[q] = y[ob + 3] + w1 * r2 - w2 * r1
+        vy[q] = y[ob + 4] + w2 * r0 - w0 * r2
+        vz[q] = y[ob + 5] + w0 * r1 - w1 * r0
+    fx[:] = 0.0
+    fy[:] = 0.0
+    fz[:] = 0.0
 
     r_ref, _v_ref = reference_orbit(t, model)
-    x_cm = centre_of_mass_offset(y, model)
     r_cm = np.empty(3)
-    for c in range(3):
-        r_cm[c] = r_ref[c] + x_cm[c]
+    r_cm[0] = r_ref[0] + xc0 / mass_total
+    r_cm[1] = r_ref[1] + xc1 / mass_total
+    r_cm[2] = r_ref[2] + xc2 / mass_total
     b_eci = geomagnetic_field(r_cm, model)  # uniform over the craft (§4.5.1)
 
-    # Lorentz force (I/2) l d_I x B to each end node of every wire element (3-26)-(3-27)
-    if model.field_model != FIELD_OFF:
-        for e in range(model.wire_nodes.shape[0]):
-            cur = loop_currents[model.wire_loop[e]]
-            if cur == 0.0:
-                continue
-            i, j = model.wire_nodes[e, 0], model.wire_nodes[e, 1]
-            dx0, dx1, dx2 = pos[j, 0] - pos[i, 0], pos[j, 1] - pos[i, 1], pos[j, 2] - pos[i, 2]
-            h = 0.5 * cur
-            f0 = h * (dx1 * b_eci[2] - dx2 * b_eci[1])
-            f1 = h * (dx2 * b_eci[0] - dx0 * b_eci[2])
-            f2 = h * (dx0 * b_eci[1] - dx1 * b_eci[0])
-            frc[i, 0] += f0
-            frc[i, 1] += f1
-            frc[i, 2] += f2
-            frc[j, 0] += f0
-            frc[j, 1] += f1
-            frc[j, 2] += f2
+    _membrane_runs(model, model.damping_on)
+    _wire_forces(model, b_eci, loop_currents, model.field_model != FIELD_OFF)
 
     # free particles (3-3) with differential point-mass gravity (3-35): g(r_ref + x) - g(r_ref)
     # = [g(r_b) - g(r_ref)] (exact, at the hub CM r_b = r_ref + x_b) + [g(r_b + rho) - g(r_b)]
@@ -417,11 +487,9 @@ def rhs(
         u0, u1, u2 = rb0 / rb, rb1 / rb, rb2 / rb
         t1 = mu / (rb * rb * rb)  # mu / R^3
         t2 = 1.5 * t1 / rb  # 3 mu / (2 R^4)
-    free, free_inverse_mass = model.free, model.free_inverse_mass
-    nfu = np.uint64(nf)  # unsigned: no wrap-around test in the loop
-    n3 = np.uint64(3 * nf)
-    for k in range(nfu):
-        p = free[k]
+    free_inverse_mass = model.free_inverse_mass
+    for k in range(nf):
+        q = free_plane[k]
         inv_m = free_inverse_mass[k]
         ix, iv = 3 * k, n3 + 3 * k
         r0_, r1_, r2_ = y[ix] - xb0, y[ix + 1] - xb1, y[ix + 2] - xb2  # rho
@@ -432,18 +500,18 @@ def rhs(
         dy[ix + 1] = y[iv + 1]
         dy[ix + 2] = y[iv + 2]
         # g = g_b - t1 (rho - 3 xi u) - t2 [(5 xi^2 - rho^2) u - 2 xi rho] = g_b + a u + b rho
-        dy[iv] = frc[p, 0] * inv_m + (gb0 + a * u0 + b * r0_)
-        dy[iv + 1] = frc[p, 1] * inv_m + (gb1 + a * u1 + b * r1_)
-        dy[iv + 2] = frc[p, 2] * inv_m + (gb2 + a * u2 + b * r2_)
+        dy[iv] = fx[q] * inv_m + (gb0 + a * u0 + b * r0_)
+        dy[iv + 1] = fy[q] * inv_m + (gb1 + a * u1 + b * r1_)
+        dy[iv + 2] = fz[q] * inv_m + (gb2 + a * u2 + b * r2_)
 
     # hub: forces on the attached particles are transmitted as force and moment (3-36), (3-40)
     fh0 = 0.0
     fh1 = 0.0
     fh2 = 0.0
     tq = np.zeros(3)  # body axes
-    for k in range(model.attached.size):
-        p = model.attached[k]
-        f0, f1, f2 = frc[p, 0], frc[p, 1], frc[p, 2]
+    for k in range(attached_plane.size):
+        q = attached_plane[k]
+        f0, f1, f2 = fx[q], fy[q], fz[q]
         fh0 += f0
         fh1 += f1
         fh2 += f2

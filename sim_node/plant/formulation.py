@@ -3,7 +3,7 @@
 * ``reference``: the thesis model exactly as built by `geometry.build_geometry`, RK4 at
   `integrator.time_step_s` (5e-4 s, Table 4-1): four force evaluations per step.
 * ``leapfrog`` (the default): the same model, unchanged, integrated by kick-drift-kick (velocity
-  Verlet, `integrators.leapfrog_step`) at `integrator.leapfrog_time_step_s` (0.1 s / 180): ONE force
+  Verlet, `integrators.leapfrog_step`) at `integrator.leapfrog_time_step_s` (5e-4 s): ONE force
   evaluation per step. Why it is the right scheme here: the step of an explicit method on this
   model is set by the in-plane stiffness (omega_max = 3 019 rad/s, 3 095 with every element taut),
   i.e. by the stability bound on the imaginary axis, and per force evaluation leapfrog's bound

@@ -1,6 +1,6 @@
 """The fast formulations against the thesis reference (RK4 at 5e-4 s).
 
-`leapfrog` (the default: the thesis model, kick-drift-kick at 0.1 s / 180) is compared on every
+`leapfrog` (the default: the thesis model, kick-drift-kick at the thesis step 5e-4 s) is compared on every
 validation case: the gravity-only tilted spin point by point; the Earth-pointing feed-forward
 (EM-driven membrane deflection of ~0.3 m), the chaotic Case 3 and the hub-driven Case 2 on
 maxima, envelopes and spectra. `scaled_inplane` (in-plane stiffness / 25) keeps its constant
@@ -25,12 +25,11 @@ def _pair(
     return simulate("reference", duration_s, **kw), simulate(fast, duration_s, **kw)  # type: ignore[arg-type]
 
 
-def test_leapfrog_is_the_thesis_model() -> None:
+def test_leapfrog_is_the_thesis_model_at_the_thesis_step() -> None:
     ref = MembranePlant.from_yaml(overrides={"integrator.formulation": "reference"})
     fast = MembranePlant.from_yaml()
     assert fast.formulation == FAST  # the default
-    assert ref.time_step_s == pytest.approx(5e-4)
-    assert fast.time_step_s == pytest.approx(0.1 / 180)  # whole steps per 0.1 s lockstep period
+    assert fast.time_step_s == pytest.approx(5e-4) == ref.time_step_s
     for name in (
         "element_stiffness_n_m",
         "element_damping_n_s_m",
@@ -42,7 +41,7 @@ def test_leapfrog_is_the_thesis_model() -> None:
 
 
 def test_leapfrog_gravity_only_tilt_point_by_point_short() -> None:
-    """Measured over 20 s: 5e-9 deg in alpha_1,2, 3e-8 deg in dalpha_3, 7e-13 m at the corner."""
+    """Measured over 20 s: 4e-9 deg in alpha_1,2, 2e-8 deg in dalpha_3, 1e-12 m at the corner."""
     ref, fast = _pair(20.0)
     assert np.max(np.abs(fast["alpha"][:, :2] - ref["alpha"][:, :2])) < 1e-6  # deg
     assert np.max(np.abs(fast["dalpha3"] - ref["dalpha3"])) < 1e-6
@@ -100,7 +99,8 @@ def _earth_pointing_kw() -> dict[str, object]:
 def test_earth_pointing_statistics_300s() -> None:
     """V26-V28 case (2.2 A feed-forward, ~0.3 m of corner motion). It is chaotic: 1e-12 m in one
     coordinate grows to 1.2 mm at 40 s, so it is compared on statistics (docs/plant.md sec. 10).
-    Measured (leapfrog, 3 runs): corner max 0.285-0.294 vs 0.282-0.289 m, RMS 0.128-0.131 vs
+    Measured (leapfrog, 3 runs at 5.56e-4 s; at 5e-4 s 0.282 m, 0.128 m, 0.363 deg, 0.202 deg):
+    corner max 0.285-0.294 vs 0.282-0.289 m, RMS 0.128-0.131 vs
     0.127-0.129 m, tilt max 0.359-0.363 vs 0.362-0.365 deg, tilt mean 0.2026-0.2036 vs 0.199-0.202 deg
     (reference ensemble of 7: 1e-9/1e-6 m perturbations, two time steps), whose spans are 2.4 %,
     1.8 %, 0.8 %, 1.2 %. Bounds: about twice those spans."""
@@ -113,7 +113,7 @@ def test_earth_pointing_statistics_300s() -> None:
 
 
 def test_case3_statistics_300s() -> None:
-    """Table 4-5 Case 3 (I = 1 A), chaotic. Measured (leapfrog, 3 runs): corner max 0.332-0.347 m,
+    """Table 4-5 Case 3 (I = 1 A), chaotic. Measured (leapfrog, 3 runs at 5.56e-4 s; 0.337 m at 5e-4 s): corner max 0.332-0.347 m,
     RMS 0.1598-0.1608 m, tilt max 10.0112 deg, mean 9.3935-9.3956 deg; the reference ensemble's corner
     max spans 0.319-0.371 m (+-8 %), RMS 0.1565-0.1619 m, tilt mean 9.394-9.397 deg."""
     r, f = (_statistics(h) for h in _pair(300.0, current_a=1.0))
@@ -129,8 +129,8 @@ def test_case2_hub_driven_corner_600s() -> None:
     and the corner response depends on the in-plane stretching that out-of-plane deflection
     needs: the case scaled_inplane gets 55 % wrong. Its corner MAXIMUM is sensitive: 1e-9 m in one
     coordinate moves the reference's from 0.0378 to 0.0309-0.0320 m (5 runs incl. RK4 at 4e-4 s:
-    0.0309-0.0378); leapfrog 0.0303-0.0312 (4 runs; 0.0304-0.0337 at 5e-4 s); thesis V20 0.0315. The
-    RMS is not: reference 0.01816-0.01835 m, leapfrog 0.01814-0.01833 m. So: RMS within 3 %,
+    0.0309-0.0378); leapfrog 0.0304-0.0337 (4 runs; 0.0303-0.0312 at 5.56e-4 s); thesis V20 0.0315.
+    The RMS is not: reference 0.01816-0.01835 m, leapfrog 0.01814-0.01836 m. So: RMS within 3 %,
     maximum within the spread."""
     ref, fast = _pair(600.0, mtq=(200.0, 0.0, 0.0))
     cr, cf = np.max(np.abs(ref["corner"])), np.max(np.abs(fast["corner"]))
