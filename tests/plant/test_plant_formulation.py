@@ -113,9 +113,10 @@ def test_earth_pointing_statistics_300s() -> None:
 
 
 def test_case3_statistics_300s() -> None:
-    """Table 4-5 Case 3 (I = 1 A), chaotic. Measured (leapfrog, 3 runs at 5.56e-4 s; 0.337 m at 5e-4 s): corner max 0.332-0.347 m,
-    RMS 0.1598-0.1608 m, tilt max 10.0112 deg, mean 9.3935-9.3956 deg; the reference ensemble's corner
-    max spans 0.319-0.371 m (+-8 %), RMS 0.1565-0.1619 m, tilt mean 9.394-9.397 deg."""
+    """Table 4-5 Case 3 (I = 1 A), chaotic. Measured (leapfrog, 3 runs at 5.56e-4 s; 0.337 m at
+    5e-4 s): corner max 0.332-0.347 m, RMS 0.1598-0.1608 m, tilt max 10.0112 deg, mean
+    9.3935-9.3956 deg; the reference ensemble's corner max spans 0.319-0.371 m (+-8 %), RMS
+    0.1565-0.1619 m, tilt mean 9.394-9.397 deg."""
     r, f = (_statistics(h) for h in _pair(300.0, current_a=1.0))
     assert abs(f["corner_max"] / r["corner_max"] - 1.0) < 0.12
     assert abs(f["corner_rms"] / r["corner_rms"] - 1.0) < 0.04
