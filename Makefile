@@ -21,7 +21,7 @@ demo: setup
 lint: setup
 	$(BIN)/ruff check .
 	$(BIN)/ruff format --check .
-	$(BIN)/mypy membrane_sil sim_node sensors_node acs_node ground_node
+	$(BIN)/mypy membrane_sil sil sim_node sensors_node acs_node ground_node
 
 unit: setup
 	$(BIN)/python -m pytest -m "not ros" -q $(PYTEST_ARGS)

@@ -17,7 +17,7 @@ lockstep:
   max_speed: 0.0           # lockstep mode: cap on sim seconds per wall second (0 = as fast as possible)
   startup_timeout_s: 60.0  # wall time allowed for every node to come up and match its endpoints
   cpu_affinity: auto       # auto: sim/sensors/acs on one reserved core, recorder + ground on the others
-                           # (membrane_sil/cpu_affinity.py; +8 % speed here) | off: the OS places them
+                           # (sil/cpu_affinity.py; +8 % speed here) | off: the OS places them
 
 orbit:                     # circular Keplerian orbit (thesis Table 4-1)
   altitude_km: 1000.0

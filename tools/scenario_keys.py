@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from membrane_sil import params as P  # noqa: E402
-from membrane_sil.scenario import DEFAULTS_FILE, NODE_PARAM_FILES, PLANT_MODELS, plant_param_file  # noqa: E402
+from sil.scenario import DEFAULTS_FILE, NODE_PARAM_FILES, PLANT_MODELS, plant_param_file  # noqa: E402
 
 
 def leaves(tree: Any, prefix: str) -> list[tuple[str, Any]]:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from membrane_sil.scenario import load_scenario
+from sil.scenario import load_scenario
 from tests.integration.helpers import ROOT, sil_command, sil_run
 
 pytestmark = [pytest.mark.ros, pytest.mark.acceptance]

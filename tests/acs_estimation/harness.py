@@ -24,9 +24,9 @@ from acs_node.fdir import Fdir
 from membrane_sil import astro
 from membrane_sil import params as P
 from membrane_sil import quaternion as Q
-from membrane_sil.scenario import load_scenario
 from sensors_node.models import SensorSuite
 from sensors_node.types import Measurement, TruthSample
+from sil.scenario import load_scenario
 from sim_node.plant_factory import make_plant
 from sim_node.plant_interface import ActuatorInput
 from sim_node.standin_plant import dipole_field_eci

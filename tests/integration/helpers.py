@@ -9,15 +9,15 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from membrane_sil.bag import read_messages
 from membrane_sil.ros_env import graph_environment
+from sil.bag import read_messages
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "scenarios" / "maneuver_10deg.yaml"
 
 
 def sil_command(*args: str) -> list[str]:
-    return [sys.executable, "-m", "membrane_sil.cli", *args]
+    return [sys.executable, "-m", "sil.cli", *args]
 
 
 def sil_run(

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from membrane_sil.bag import topic_counts
 from membrane_sil.ros_env import die_with_parent, graph_environment
 from membrane_sil.topics import TOPICS
+from sil.bag import topic_counts
 from tests.integration.helpers import (
     DEMO,
     ROOT,

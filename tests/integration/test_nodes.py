@@ -13,9 +13,9 @@ import pytest
 
 from membrane_sil import params as P
 from membrane_sil.ros_env import die_with_parent, graph_environment
-from membrane_sil.runner import NODE_MODULES, node_parameters
-from membrane_sil.scenario import load_scenario
 from membrane_sil.topics import ACS, RECORDER, SENSORS, SIM
+from sil.runner import NODE_MODULES, node_parameters
+from sil.scenario import load_scenario
 from tests.integration.helpers import DEMO, ROOT
 
 pytestmark = pytest.mark.ros
@@ -102,7 +102,7 @@ def test_every_node_exits_zero_on_signal(tmp_path: Path, ros_domain: int, signum
 
 def test_missing_commands_are_counted_not_silent(tmp_path: Path, ros_domain: int) -> None:
     """Without an ACS every step times out: each is counted, reported, and the run still ends."""
-    from membrane_sil.recorder import Recorder
+    from sil.recorder import Recorder
 
     active = [SIM, SENSORS, RECORDER]
     files = _write_params(tmp_path, active, "duration_s=1.0", "lockstep.timeout_s=0.05")

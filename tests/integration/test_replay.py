@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from membrane_sil.bag import BagWriter, topic_counts
 from membrane_sil.ros_env import graph_environment
+from sil.bag import BagWriter, topic_counts
 from tests.integration.helpers import ROOT, messages, sil_command, sil_run, truth_tuple
 
 pytestmark = pytest.mark.ros
@@ -36,7 +36,7 @@ def _replay(bag: Path, domain: int, *args: str) -> subprocess.CompletedProcess[s
 
 @pytest.mark.parametrize("rate", [1.0, 10.0])
 def test_replay_round_trip_and_timing(recorded: Path, tmp_path: Path, ros_domain: int, rate: float) -> None:
-    from membrane_sil.recorder import Recorder
+    from sil.recorder import Recorder
 
     copy = tmp_path / "copy"
     probe = Recorder(BagWriter(copy), ros_domain)  # the project's recorder, listening to the replay

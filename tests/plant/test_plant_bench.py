@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from sim_node.plant.bench import DEFAULT, FORMULATIONS, main
+from sil.bench_plant import DEFAULT, FORMULATIONS, main
 
 
 def test_bench_plant_writes_every_formulation(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

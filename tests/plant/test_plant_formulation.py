@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from sil.validation import dominant_frequencies_hz, feed_forward, simulate
 from sim_node.plant.membrane_plant import MembranePlant
-from sim_node.plant.validation import dominant_frequencies_hz, feed_forward, simulate
 
 FAST = "leapfrog"
 

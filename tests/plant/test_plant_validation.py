@@ -1,4 +1,4 @@
-"""Validation rows against the thesis (sim_node/plant/validation.py): quick subset here, full set slow."""
+"""Validation rows against the thesis (sil/validation.py): quick subset here, full set slow."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from sim_node.plant import validation
+from sil import validation
 
 
 def test_linear_modes_v1_v2_and_feed_forward_v5() -> None:

@@ -1,11 +1,11 @@
-"""The analytic references the validation notes use (sim_node/plant/validation.py)."""
+"""The analytic references the validation notes use (sil/validation.py)."""
 
 import math
 
 import pytest
 
+from sil.validation import kinematic_dalpha3_deg, quasi_static_corner_m
 from sim_node.plant.parameters import load_parameters
-from sim_node.plant.validation import kinematic_dalpha3_deg, quasi_static_corner_m
 
 
 @pytest.mark.parametrize("tilt_deg", [5.0, 10.0])

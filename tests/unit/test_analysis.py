@@ -3,8 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from membrane_sil import analysis as A
 from membrane_sil import quaternion as Q
+from sil import analysis as A
 
 
 def test_convergence_time() -> None:

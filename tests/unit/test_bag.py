@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from membrane_sil.bag import (
+from membrane_sil.topics import TOPICS
+from sil.bag import (
     BagWriter,
     custom_data,
     header_stamp_ns,
@@ -9,7 +10,6 @@ from membrane_sil.bag import (
     read_messages,
     topic_counts,
 )
-from membrane_sil.topics import TOPICS
 
 
 def truth(ts, step: int):
@@ -54,7 +54,7 @@ def test_every_topic_type_is_known_and_stamped_first() -> None:
 def test_write_read_roundtrip(tmp_path) -> None:
     path = tmp_path / "bag"
     w = BagWriter(path)
-    w.set_metadata("membrane_sil.scenario", "name: x\n")
+    w.set_metadata("sil.scenario", "name: x\n")
     ts = w.typestore
     for k in range(25):
         raw = ts.serialize_cdr(truth(ts, k), "membrane_sil_interfaces/msg/TruthState")
@@ -62,7 +62,7 @@ def test_write_read_roundtrip(tmp_path) -> None:
         w.write_raw("/truth/state", raw)
     w.close()
     assert topic_counts(path)["/truth/state"] == 25
-    assert custom_data(path)["membrane_sil.scenario"] == "name: x\n"
+    assert custom_data(path)["sil.scenario"] == "name: x\n"
     msgs = list(read_messages(path, ["/truth/state"]))
     assert [m.step for _, _, m in msgs] == list(range(25))
     assert [t for _, t, _ in msgs] == [k * 100_000_000 for k in range(25)]

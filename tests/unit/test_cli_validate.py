@@ -1,7 +1,7 @@
 import json
 from pathlib import Path
 
-from membrane_sil.cli import main
+from sil.cli import main
 
 
 def test_sil_validate_takes_leading_options_and_writes_the_table(tmp_path: Path) -> None:

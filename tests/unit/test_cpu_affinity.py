@@ -3,8 +3,8 @@ from pathlib import Path
 
 import pytest
 
-from membrane_sil import cpu_affinity
-from membrane_sil.cpu_affinity import node_cores, reserve_chain_core
+from sil import cpu_affinity
+from sil.cpu_affinity import node_cores, reserve_chain_core
 
 
 @pytest.mark.skipif(len(os.sched_getaffinity(0)) < 2, reason="needs 2 cores")

@@ -2,7 +2,7 @@ from pathlib import Path
 
 import pytest
 
-from membrane_sil.scenario import ScenarioError, load_scenario, merge_checked, parse_set
+from sil.scenario import ScenarioError, load_scenario, merge_checked, parse_set
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "scenarios" / "maneuver_10deg.yaml"

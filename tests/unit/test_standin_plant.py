@@ -3,7 +3,7 @@
 import numpy as np
 
 from membrane_sil import quaternion as Q
-from membrane_sil.scenario import load_scenario
+from sil.scenario import load_scenario
 from sim_node.plant_factory import make_plant
 from sim_node.plant_interface import ActuatorInput
 from tests.conftest import ROOT

@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from membrane_sil.scenario import load_scenario
+from sil.scenario import load_scenario
 from sim_node.plant_factory import make_plant
 from sim_node.stepper import Stepper
 from tests.conftest import ROOT

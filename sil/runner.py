@@ -21,16 +21,16 @@ from typing import Any, TextIO
 
 from membrane_sil import params as P
 from membrane_sil.commands import MODE_NAMES
-from membrane_sil.cpu_affinity import (
+from membrane_sil.ros_env import ensure_localhost_discovery, graph_environment
+from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
+from sil.cpu_affinity import (
     chain_policy_batch,
     child_setup,
     node_cores,
     off_chain_cores,
     reserve_chain_core,
 )
-from membrane_sil.ros_env import ensure_localhost_discovery, graph_environment
-from membrane_sil.scenario import Scenario
-from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, RECORDER, SENSORS, SIM
+from sil.scenario import Scenario
 
 NODE_MODULES = {SIM: "sim_node", SENSORS: "sensors_node", ACS: "acs_node", GROUND: "ground_node"}  # python -m
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
@@ -164,11 +164,11 @@ def run_scenario(
     with allocated_domain(domain_id) as did, reserve_chain_core(placement) as chain_core:
         if chain_core is not None:  # the recorder (this process's threads, created below) off the chain
             os.sched_setaffinity(0, off_chain_cores(chain_core, all_cores))
-        from membrane_sil.bag import BagWriter
-        from membrane_sil.recorder import Recorder
+        from sil.bag import BagWriter
+        from sil.recorder import Recorder
 
         writer = BagWriter(bag_path)
-        writer.set_metadata("membrane_sil.scenario", scn.to_yaml())
+        writer.set_metadata("sil.scenario", scn.to_yaml())
         for node in configs:
             writer.set_metadata(f"membrane_sil.params.{node}", (params_dir / f"{node}.yaml").read_text())
         recorder = Recorder(writer, did, int(scn.data["record"]["truth_decimation"]))
@@ -255,7 +255,7 @@ def run_scenario(
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if report:
         try:
-            from membrane_sil.report import make_report
+            from sil.report import make_report
 
             summary["report"] = str(make_report(out))
         except Exception as e:  # a failed plot must not lose the run's results
@@ -266,7 +266,7 @@ def run_scenario(
 
 def _truth_metrics(scn: Scenario, bag: Path) -> dict[str, Any]:
     """The convergence metrics, computed from the recorded truth (not from what the ACS believes)."""
-    from membrane_sil import analysis
+    from sil import analysis
 
     limits = scn.node_params["acs"]["limits"]
     try:

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from membrane_sil.scenario import ScenarioError, load_scenario
+from sil.scenario import ScenarioError, load_scenario
 
 COLUMNS = (
     "seed",
@@ -80,7 +80,7 @@ def main(argv: list[str] | None = None) -> int:
         cmd = [
             sys.executable,
             "-m",
-            "membrane_sil.cli",
+            "sil.cli",
             "run",
             args.scenario,
             "--out",

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from membrane_sil import quaternion as Q
-from membrane_sil.bag import read_messages
+from sil.bag import read_messages
 
 FloatArray = NDArray[np.float64]
 

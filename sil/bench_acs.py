@@ -22,9 +22,9 @@ ROOT = Path(__file__).resolve().parent.parent
 def _recorded_frames(steps: int, seed: int) -> tuple[list[SensorFrame], dict[str, Any]]:
     """Sensor frames of a stand-in spinner (bench input only; the FSW never sees the truth)."""
     from membrane_sil import params as P
-    from membrane_sil.scenario import load_scenario
     from sensors_node.models import SensorSuite
     from sensors_node.types import TruthSample
+    from sil.scenario import load_scenario
     from sim_node.plant_factory import make_plant
     from sim_node.plant_interface import ActuatorInput
 

@@ -21,9 +21,9 @@ import numpy as np
 from acs_node.flight_software import ControlOutput, FlightSoftware
 from acs_node.inputs import StepAssembler, mode_request
 from membrane_sil import params as P
-from membrane_sil.bag import custom_data, read_messages
-from membrane_sil.scenario import ScenarioError, merge_checked, parse_set
 from membrane_sil.topics import SENSOR_TOPICS
+from sil.bag import custom_data, read_messages
+from sil.scenario import ScenarioError, merge_checked, parse_set
 
 COMPARED = {
     "/acs/actuator_cmd": ("mtq_dipole", "loop_currents", "mode"),

@@ -1,7 +1,7 @@
 """Validation of the plant against the thesis targets (notes §11; docs/plant.md §11).
 
     sil validate [--cases V1,V2,...] [--json FILE] [--quick] [--formulation F] [--seconds S]
-    .venv/bin/python -m sim_node.plant.validation --quick
+    .venv/bin/python -m sil.validation --quick
 
 Prints a table (id, quantity, thesis value, ours, tolerance, pass, note) and writes JSON as a list
 of objects with keys id, quantity, thesis, ours, tolerance, pass, note.

@@ -10,7 +10,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from membrane_sil.scenario import ROOT, ScenarioError, load_scenario
+from sil.scenario import ROOT, ScenarioError, load_scenario
 
 
 def graph(argv: list[str] | None = None) -> int:
@@ -28,7 +28,7 @@ def graph(argv: list[str] | None = None) -> int:
     except ScenarioError as e:
         print(f"sil bench graph: {e}", file=sys.stderr)
         return 2
-    from membrane_sil.runner import run_scenario
+    from sil.runner import run_scenario
 
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(args.keep) if args.keep else Path(tmp) / "run"

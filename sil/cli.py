@@ -8,7 +8,7 @@ import sys
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from membrane_sil.scenario import ScenarioError, load_scenario
+    from sil.scenario import ScenarioError, load_scenario
 
     try:
         scn = load_scenario(args.scenario, args.set or [])
@@ -23,7 +23,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except ScenarioError as e:
         print(f"sil run: invalid scenario: {e}", file=sys.stderr)
         return 2
-    from membrane_sil.runner import run_scenario
+    from sil.runner import run_scenario
 
     try:
         result = run_scenario(
@@ -56,7 +56,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_check(args: argparse.Namespace) -> int:
-    from membrane_sil.scenario import ScenarioError, load_scenario
+    from sil.scenario import ScenarioError, load_scenario
 
     try:
         scn = load_scenario(args.scenario, args.set or [])
@@ -68,7 +68,7 @@ def _cmd_check(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from membrane_sil.report import make_report
+    from sil.report import make_report
 
     try:
         path = make_report(args.run_dir)
@@ -81,7 +81,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 def _cmd_replay(args: argparse.Namespace) -> int:
     if args.acs:
-        from acs_node.replay import replay_acs
+        from sil.fsw_replay import replay_acs
 
         try:
             report = replay_acs(args.bag, args.set or [])
@@ -93,8 +93,8 @@ def _cmd_replay(args: argparse.Namespace) -> int:
             with open(args.json, "w") as f:
                 json.dump(report.as_dict(), f, indent=2)
         return 0 if report.identical else 1
-    from membrane_sil.replay import ReplayError, replay
     from membrane_sil.ros_env import ensure_localhost_discovery
+    from sil.replay import ReplayError, replay
 
     ensure_localhost_discovery()
     try:
@@ -139,8 +139,8 @@ def _cmd_cmd(args: argparse.Namespace) -> int:
     except TimelineError as e:
         print(f"sil cmd: not sent: {e}", file=sys.stderr)
         return 2
-    from membrane_sil.command_client import CommandError, send_command
     from membrane_sil.ros_env import ensure_localhost_discovery
+    from sil.command_client import CommandError, send_command
 
     ensure_localhost_discovery()
     try:
@@ -160,26 +160,26 @@ def _cmd_cmd(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     rest = list(args.rest)
     if args.what == "graph":
-        from membrane_sil.bench import graph
+        from sil.bench import graph
 
         return graph(rest)
     if args.what == "plant":
-        from sim_node.plant.bench import main as plant_bench
+        from sil.bench_plant import main as plant_bench
 
         return int(plant_bench(rest))
-    from membrane_sil.bench_acs import main as acs_bench
+    from sil.bench_acs import main as acs_bench
 
     return int(acs_bench(rest))
 
 
 def _cmd_validate(args: argparse.Namespace) -> int:
-    from sim_node.plant.validation import main as validate
+    from sil.validation import main as validate
 
     return int(validate(list(args.rest)))
 
 
 def _cmd_campaign(args: argparse.Namespace) -> int:
-    from membrane_sil.campaign import main as campaign
+    from sil.campaign import main as campaign
 
     return campaign(list(args.rest))
 

@@ -1,7 +1,7 @@
 """Benchmark of the plant, reference RK4 and the fast formulation measured in the same run.
 
     sil bench plant [--json FILE] [--seconds S] [--repeats R]
-    .venv/bin/python -m sim_node.plant.bench [--json FILE] [--seconds S]
+    .venv/bin/python -m sil.bench_plant [--json FILE] [--seconds S]
 
 For each formulation (`integrator.formulation` = reference: thesis RK4 at 5e-4 s; leapfrog, the
 default: the same model, kick-drift-kick at 5e-4 s; scaled_inplane: docs/plant.md §10) it prints the

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from membrane_sil import analysis as A
 from membrane_sil.commands import MODE_NAMES
+from sil import analysis as A
 
 
 def _figure() -> Any:

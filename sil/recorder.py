@@ -12,8 +12,8 @@ from collections.abc import Callable
 from typing import Any
 
 from membrane_sil import rosnode
-from membrane_sil.bag import BagWriter
 from membrane_sil.topics import RECORDER, TOPICS
+from sil.bag import BagWriter
 
 
 class Recorder:
@@ -78,7 +78,7 @@ class Recorder:
             if self.writer is not None and not self.writer.closed:
                 self.writer.write_raw(name, raw)
             if name == "/clock":
-                from membrane_sil.bag import header_stamp_ns
+                from sil.bag import header_stamp_ns
 
                 self.clock_ns = header_stamp_ns(raw)
             elif name == "/acs/status":
