@@ -11,15 +11,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from sil.scenario import ScenarioError, load_scenario
 
     try:
-        scn = load_scenario(args.scenario, args.set or [])
-        from ground_node.timeline import TimelineError, parse_timeline
-        from sim_node.actuator_faults import ActuatorFaultError, parse_actuator_faults
-
-        try:
-            parse_timeline(scn.node_params["ground"]["timeline"])
-            parse_actuator_faults(scn.data["actuator_faults"])
-        except (TimelineError, ActuatorFaultError) as e:
-            raise ScenarioError(str(e)) from e
+        scn = load_scenario(
+            args.scenario, args.set or []
+        )  # every key of every section, before anything starts
     except ScenarioError as e:
         print(f"sil run: invalid scenario: {e}", file=sys.stderr)
         return 2

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import copy
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -19,6 +19,9 @@ from typing import Any
 import yaml
 
 from membrane_sil import params as P
+from membrane_sil.schema import SchemaError, Section, validate_section
+from sil.scenario_schema import NODE_SCHEMAS, ScenarioTop
+from sim_node.schema import PLANT_SCHEMAS
 
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULTS_FILE = ROOT / "scenarios" / "defaults.yaml"
@@ -38,46 +41,6 @@ def plant_param_file(model: str) -> Path:
 
 class ScenarioError(ValueError):
     """A scenario file or override is invalid; the message names the key."""
-
-
-def _iso_date(v: Any) -> bool:
-    from datetime import datetime
-
-    try:
-        datetime.fromisoformat(str(v).replace("Z", "+00:00"))
-    except ValueError:
-        return False
-    return True
-
-
-def _positive(v: Any) -> bool:
-    return v > 0
-
-
-CONSTRAINTS: dict[str, tuple[Callable[[Any], bool], str]] = {
-    "duration_s": (_positive, "must be > 0"),
-    "seed": (lambda v: isinstance(v, int) and 0 <= v < 2**63, "must be an integer >= 0"),
-    "lockstep.period_s": (lambda v: 1e-3 <= v <= 10.0, "must be in [0.001, 10] s"),
-    "lockstep.timeout_s": (_positive, "must be > 0"),
-    "lockstep.mode": (lambda v: v in ("lockstep", "free"), "must be 'lockstep' or 'free'"),
-    "lockstep.real_time_factor": (lambda v: v > 0, "must be > 0"),
-    "lockstep.max_speed": (lambda v: v >= 0, "must be >= 0 (0 = unlimited)"),
-    "lockstep.cpu_affinity": (lambda v: v in ("auto", "off"), "must be 'auto' or 'off'"),
-    "orbit.altitude_km": (lambda v: 150.0 <= v <= 100000.0, "must be in [150, 100000] km"),
-    "orbit.inclination_deg": (lambda v: 0.0 <= v <= 180.0, "must be in [0, 180] deg"),
-    "orbit.raan_deg": (lambda v: -360.0 <= v <= 360.0, "must be in [-360, 360] deg"),
-    "orbit.phase_deg": (lambda v: -360.0 <= v <= 360.0, "must be in [-360, 360] deg"),
-    "initial.base_attitude": (lambda v: v in ("orbit_plane", "lvlh"), "must be 'orbit_plane' or 'lvlh'"),
-    "initial.tilt_deg": (lambda v: 0.0 <= v <= 90.0, "must be in [0, 90] deg"),
-    "initial.spin_rate_radps": (lambda v: 0.0 <= v <= 1.0, "must be in [0, 1] rad/s"),
-    "environment.epoch_utc": (_iso_date, "must be an ISO 8601 date-time, e.g. 2026-03-20T12:00:00"),
-    "environment.shadow_earth_radius_m": (lambda v: 6.0e6 <= v <= 6.5e6, "must be in [6.0e6, 6.5e6] m"),
-    "metrics.convergence_threshold_deg": (_positive, "must be > 0"),
-    "plant_model": (
-        lambda v: v in PLANT_MODELS and plant_param_file(v).is_file(),
-        f"must be one of {', '.join(PLANT_MODELS)} with its file in sim_node/params/",
-    ),
-}
 
 
 @dataclass
@@ -170,14 +133,30 @@ def merge_checked(
     return out
 
 
-def _check_constraints(data: Mapping[str, Any]) -> None:
-    for path, (ok, text) in CONSTRAINTS.items():
-        try:
-            value = P.get_path(data, path)
-        except (KeyError, TypeError):
-            continue
-        if not ok(value):
-            raise ScenarioError(f"bad value for '{path}': {value!r} ({text})")
+def _check_schema(schema: type[Section], data: Any, where: str) -> None:
+    try:
+        validate_section(schema, data, where)
+    except SchemaError as e:
+        raise ScenarioError(str(e)) from e
+
+
+def _check_semantics(data: Mapping[str, Any], plant: dict[str, Any], nodes: Mapping[str, Any]) -> None:
+    """What the schemas cannot see: the parsers the nodes themselves run at start-up, run here too."""
+    from ground_node.timeline import TimelineError, parse_timeline
+    from sensors_node.models.suite import parse_faults
+    from sim_node.actuator_faults import ActuatorFaultError, parse_actuator_faults
+
+    try:
+        parse_timeline(nodes["ground"]["timeline"])
+        parse_actuator_faults(data["actuator_faults"])
+    except (TimelineError, ActuatorFaultError) as e:
+        raise ScenarioError(str(e)) from e
+    try:
+        parse_faults(nodes["sensors"]["faults"])
+    except ValueError as e:
+        raise ScenarioError(f"sensors.{e}") from e
+    if data["plant_model"] == "membrane":
+        _check_membrane_parameters(plant)
 
 
 def parse_set(assignment: str) -> tuple[str, Any]:
@@ -215,8 +194,8 @@ def _deep_update(base: dict[str, Any], upd: Mapping[str, Any]) -> None:
 
 def _check_membrane_parameters(plant: dict[str, Any]) -> None:
     """The plant's own semantic checks (ranges, choices, formulation constraints) at load time, so
-    that `sil run` refuses a bad `plant.*` value before any process starts. Imported here, not at
-    module level: this module is shared with acs_node, which never imports plant code."""
+    that `sil run` refuses a bad `plant.*` value before any process starts (cross-key rules such as
+    leapfrog's damping requirement live there)."""
     from sim_node.plant.parameters import ParameterError, parameters_from_dict
 
     try:
@@ -245,7 +224,7 @@ def load_scenario(path: str | Path, sets: list[str] | tuple[str, ...] = ()) -> S
     top_defaults = dict(defaults) | sections
     merge_checked(top_defaults, raw)  # unknown top-level keys and types, before anything else
     data = merge_checked(defaults, {k: v for k, v in raw.items() if k not in sections})
-    _check_constraints(data)
+    _check_schema(ScenarioTop, data, "")
 
     for owned in ("orbit", "initial"):
         if owned in (raw.get("plant") or {}):
@@ -255,11 +234,12 @@ def load_scenario(path: str | Path, sets: list[str] | tuple[str, ...] = ()) -> S
             )
     plant_file = plant_param_file(data["plant_model"])
     plant = merge_checked(P.load_yaml(plant_file) or {}, raw.get("plant", {}), "plant")
-    if data["plant_model"] == "membrane":
-        _check_membrane_parameters(plant)
+    _check_schema(PLANT_SCHEMAS[data["plant_model"]], plant, "plant")
     node_params = {}
     for section, (file, node_name) in NODE_PARAM_FILES.items():
         node_params[section] = merge_checked(
             P.load_ros_params(file, node_name), raw.get(section, {}), section
         )
+        _check_schema(NODE_SCHEMAS[section], node_params[section], section)
+    _check_semantics(data, plant, node_params)
     return Scenario(source=str(path), data=data, plant_params=plant, node_params=node_params)

@@ -1,3 +1,4 @@
+import re
 from pathlib import Path
 
 import pytest
@@ -53,13 +54,48 @@ def test_set_overrides_with_types() -> None:
         (["sensors.gyro.rate_hz=true"], "bad value for 'sensors.gyro.rate_hz'"),
         (["orbit=3"], "bad value for 'orbit'"),
         (["novalue"], "--set expects key=value"),
-        (["plant.integrator.formulation=euler"], "plant.integrator.formulation: 'euler' is not one of"),
+        (["plant.integrator.formulation=euler"], "bad value for 'plant.integrator.formulation': 'euler'"),
         (["plant.physics.structural_damping=false"], "plant.integrator.formulation: 'leapfrog' needs"),
-        (["plant.integrator.leapfrog_time_step_s=0"], "plant.integrator.leapfrog_time_step_s: must be"),
+        (
+            ["plant.integrator.leapfrog_time_step_s=0"],
+            "bad value for 'plant.integrator.leapfrog_time_step_s'",
+        ),
+        # the leaks of the old per-default type check: ranges, lengths, text / NaN in nested lists
+        (["sensors.gyro.rate_hz=-3"], "bad value for 'sensors.gyro.rate_hz': -3.0 (must be > 0"),
+        (["sensors.gyro.bias_radps=[1e-5, 0]"], "bad value for 'sensors.gyro.bias_radps'"),
+        (["sensors.star_tracker.boresight_body=[0, 0, -2]"], "'sensors.star_tracker.boresight_body'"),
+        (["sensors.magnetometer.loops_m=[[0, 0, x, 7.5]]"], "'sensors.magnetometer.loops_m[0][2]': 'x'"),
+        (
+            ["sensors.magnetometer.loops_m=[[0, 0, 7.5]]"],
+            "'sensors.magnetometer.loops_m[0]': [0, 0, 7.5] (wrong",
+        ),
+        (["plant.wire.loops_m=[[0, 0, .nan, 7.5]]"], "bad value for 'plant.wire.loops_m[0][2]'"),
+        (
+            ["acs.magnetometer_compensation.loop_coefficients_t_per_a=[[1e-8, .nan, 0]]"],
+            "bad value for 'acs.magnetometer_compensation.loop_coefficients_t_per_a[0][1]'",
+        ),
+        (["acs.control.safe.law=pd"], "bad value for 'acs.control.safe.law'"),
+        (["acs.estimator.nis_window_probability=1.5"], "'acs.estimator.nis_window_probability': 1.5"),
+        (
+            ["sensors.faults=[{t: 1, sensor: gyroscope, fault: off}]"],
+            "'sensors.faults[0].sensor': 'gyroscope'",
+        ),
+        (["sensors.faults=[{t: 1, sensor: gyro, fault: spike}]"], "'sensors.faults[0]'"),
+        (["actuator_faults=[{t: 1, axis: w, kind: stuck}]"], "bad value for 'actuator_faults[0].axis'"),
+        (
+            ["ground.timeline=[{t: 1, mode: MANEUVER, target: {frame: orbit, direction: [0, .nan, 1]}}]"],
+            "bad value for 'ground.timeline[0].target.direction[1]'",
+        ),
+        (
+            ["ground.timeline=[{t: 1, mode: MANEUVER, target: {frame: orbit, direction: [0, up, 1]}}]"],
+            "bad value for 'ground.timeline[0].target.direction[1]'",
+        ),
+        (["ground.timeline=[{t: 1, mode: CRUISE}]"], "bad value for 'ground.timeline[0].mode'"),
+        (["environment.epoch_utc=yesterday"], "bad value for 'environment.epoch_utc'"),
     ],
 )
 def test_bad_input_names_the_key(sets: list[str], message: str) -> None:
-    with pytest.raises(ScenarioError, match=message.replace("(", r"\(").replace(".", r"\.")):
+    with pytest.raises(ScenarioError, match=re.escape(message)):
         load_scenario(DEMO, sets)
 
 
