@@ -99,7 +99,8 @@ def reflection_normal(
     sun_direction: FloatArray, position_eci: FloatArray, target_eci: FloatArray
 ) -> FloatArray:
     """Mirror normal that reflects sunlight onto the target: the bisector of the directions to the
-    Sun and to the target (firefly_mission.md §1.6), unit vector in eci."""
+    Sun and to the target (the law of reflection; Space Firefly design report, Nagoya University,
+    Sect. 2.2), unit vector in eci."""
     to_target = target_eci - position_eci
     to_target = to_target / np.linalg.norm(to_target)
     s = sun_direction / np.linalg.norm(sun_direction)

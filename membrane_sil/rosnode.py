@@ -2,7 +2,8 @@
 
 Endpoints come from `membrane_sil.topics`; every process gets localhost-only discovery;
 signals set a stop flag that the node's own spin loop checks (rclpy's own handlers can
-swallow the interrupt inside a manual spin loop, toolchain.md §5).
+swallow the interrupt inside a manual spin loop: the KeyboardInterrupt can be lost in
+`Future.__del__`).
 """
 
 from __future__ import annotations
@@ -123,9 +124,9 @@ def make_executor(context: Any = None) -> Any:
     """The executor every node uses: rclpy's EventsExecutor (Jazzy >= 7.1.4, `rclpy.experimental`).
     Measured with `sil bench graph --duration 200` on the same machine state: 12.3x real time against
     8.6x with SingleThreadedExecutor (recorder CPU 7.9 -> 2.9 s, ground 3.5 -> 1.4 s, sensors 5.9 ->
-    3.9 s, acs 8.6 -> 6.1 s). MEMBRANE_SIL_EXECUTOR=single selects the SingleThreadedExecutor
-    (toolchain.md sec. 4). The project uses no timers (the EventsExecutor's known one-shot-timer issue,
-    ros2/rclcpp#2803, does not apply); lockstep and service calls are tested with both."""
+    3.9 s, acs 8.6 -> 6.1 s). MEMBRANE_SIL_EXECUTOR=single selects the SingleThreadedExecutor.
+    The project uses no timers (the EventsExecutor's known one-shot-timer issue, ros2/rclcpp#2803,
+    does not apply); lockstep and service calls are tested with both."""
     import os
 
     choice = os.environ.get(EXECUTOR_ENV, "events")

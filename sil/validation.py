@@ -1,4 +1,4 @@
-"""Validation of the plant against the thesis targets (notes §11; docs/plant.md §11).
+"""Validation of the plant against the thesis targets (§4.2, §4.4.3, §4.5.5, §5.2.2; docs/plant.md §11).
 
     sil validate [--cases V1,V2,...] [--json FILE] [--quick] [--formulation F] [--seconds S]
     .venv/bin/python -m sil.validation --quick
@@ -8,13 +8,13 @@ of objects with keys id, quantity, thesis, ours, tolerance, pass, note.
 
 * V1, V2: eigenvalues of the numerical linearisation of OUR right-hand side at the spinning
   equilibrium, in coordinates co-rotating with the nominal spin (gravity, field and damping off,
-  as in the thesis's modal analysis, notes §6.1/§6.11).
+  as in the thesis's modal analysis, §3.4.1 / §4.2).
 * V5: feed-forward constants (5-9)/(5-10) from OUR geometry.
 * V9-V11: gravity only, i = 99.5 deg, 10 deg tilt.
 * V15/16, V19/20, V23/24: Table 4-5 Cases 1-3.
 * V26-V29: Earth-pointing feed-forward, LVLH start, constant m_bz and I from (5-9)/(5-10), open loop.
 
-Run lengths are not given by the thesis (notes §11.4); the full set uses 3 300 s (the one run
+Run lengths are not given by the thesis; the full set uses 3 300 s (the one run
 length the thesis states, §5.3), `--quick` uses 300-600 s. Long cases use the formulation given by
 `--formulation` (default: leapfrog, the plant's default, which `tests/plant/test_plant_formulation.py` checks
 against the reference); the row's note says which. No parameter is tuned to any thesis number.
@@ -68,7 +68,7 @@ class Row:
 
 # ------------------------------------------------------------------------------ time histories
 def euler_312_deg(r_rel: FloatArray) -> FloatArray:
-    """(alpha1, alpha2, alpha3) in deg of R_body->base = R3(a3) R1(a1) R2(a2) (C_ob^T, notes §3.1-2)."""
+    """(alpha1, alpha2, alpha3) in deg of R_body->base = R3(a3) R1(a1) R2(a2) (C_ob^T, thesis (4-1))."""
     a1 = math.asin(max(-1.0, min(1.0, r_rel[2, 1])))
     a2 = math.atan2(-r_rel[2, 0], r_rel[2, 2])
     a3 = math.atan2(-r_rel[0, 1], r_rel[1, 1])
@@ -146,7 +146,7 @@ def linear_modes(formulation: str = "reference") -> list[dict[str, Any]]:
     velocities relative to the frame spinning at omega_s about the nominal spin axis, the hub's
     small rotation theta from that frame and the hub body rate. dz/dt is obtained from OUR rhs via
     the exact frame change, and the Jacobian by central differences. Returns the modes with
-    0.005 < Im(lambda) < 0.6 rad/s, each with a group label (um / ua / ur / uh, notes §6.11).
+    0.005 < Im(lambda) < 0.6 rad/s, each with a group label (um / ua / ur / uh, thesis §4.2).
     """
     plant = MembranePlant.from_yaml(
         overrides={

@@ -36,7 +36,7 @@ def lvlh_axes(r_eci: ArrayLike, v_eci: ArrayLike) -> FloatArray:
 
 
 def euler_312(c_ref_body: ArrayLike) -> FloatArray:
-    """3-1-2 angles [α1, α2, α3] of C (ref -> body) = R2(α2) R1(α1) R3(α3) (notes §3.2)."""
+    """3-1-2 angles [α1, α2, α3] of C (ref -> body) = R2(α2) R1(α1) R3(α3) (thesis (3-41))."""
     c = np.asarray(c_ref_body, dtype=float)
     return np.array(
         [np.arcsin(np.clip(c[1, 2], -1.0, 1.0)), np.arctan2(-c[0, 2], c[2, 2]), np.arctan2(-c[1, 0], c[1, 1])]

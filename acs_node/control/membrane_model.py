@@ -1,4 +1,4 @@
-"""The flight software's own linear membrane + hub model (thesis §3.4–3.5, notes §6), from membrane.yaml.
+"""The flight software's own linear membrane + hub model (thesis §3.4–3.5), from membrane.yaml.
 
 Built once at start-up from the plant PARAMETER FILE (plain YAML; no plant code is imported):
 
@@ -432,7 +432,8 @@ class MembraneModel:
 
     # ------------------------------------------------------------------ input matrices (§8.3)
     def input_force_maps(self, n_modes: int) -> tuple[FloatArray, FloatArray]:
-        """Linear maps from the body field B to the modal forces of unit inputs (notes §8.3):
+        """Linear maps from the body field B to the modal forces of unit inputs (thesis (5-13),
+        (A-92)–(A-95)):
 
         mtq[k] (n_modes x 3): F_u of a unit dipole along body axis k is mtq[k] @ B;
         loop[l] (n_modes x 3): F_u of a unit current in loop l is loop[l] @ B

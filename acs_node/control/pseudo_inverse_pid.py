@@ -4,7 +4,8 @@
     [m_b; I] = A_euM⁺ F_eu                                                (5-25)
 
 A_euM (N_z × 4, or N_z × 7 per loop) is built each call from the measured body field with the model's
-unit-input modal forces (notes §8.3). Default gains: Table 5-1 (modes 1–10, "…" = the mode-5 values).
+unit-input modal forces (thesis (5-13), (A-92)–(A-95)). Default gains: Table 5-1 (modes 1–10,
+"…" = the mode-5 values).
 Anti-windup: the integral is frozen while the allocation saturates.
 """
 

@@ -1,6 +1,7 @@
 """SAFE mode: MTQ nutation (transverse-rate) damping and spin-rate hold, loop currents off.
 
-Rate law (default, attitude_text §2.5 / §3.8 cross-product law): desired torque
+Rate law (default; nutation and spin-rate control as in JAXA-SP-05-025 §4.2, realised with the
+standard cross-product law): desired torque
     τ = −k_n I_T [ω_x, ω_y, 0] − k_s I_S (ω_z − ω_s) ẑ
 realised by the MTQ as m = B × τ / |B|² (τ ⊥ B part only), then limited (uniform scaling).
 "bdot" law: m = −k_b (Ḃ_b + ω_s ẑ × B_b), the B-dot with the nominal-spin part removed, so it damps the

@@ -1,4 +1,4 @@
-"""Multiplicative EKF (Lefferts–Markley–Shuster; attitude_text.md §5.4) for attitude + gyro bias.
+"""Multiplicative EKF (Lefferts–Markley–Shuster; JAXA-SP-05-025 §7.4) for attitude + gyro bias.
 
 Conventions (ours, membrane_sil.quaternion): q = (x, y, z, w), Hamilton, active, body -> eci, so
 v_eci = R(q) v_body. The text's Shuster quaternion is the conjugate of ours (`Q.from_shuster`); its

@@ -1,4 +1,4 @@
-"""Spinning equilibrium by Newton-Raphson (thesis §3.4.4, (3-56)-(3-64); notes §6.4).
+"""Spinning equilibrium by Newton-Raphson (thesis §3.4.4, (3-56)-(3-64)).
 
 In the body frame spinning at omega_0 = [0, 0, omega_s] with gravity, EM force and all
 perturbations off, every free particle satisfies (3-61):

@@ -1,4 +1,4 @@
-"""Compiled (numba) force kernels of the nonlinear plant (thesis §3.2-§3.3, notes §5).
+"""Compiled (numba) force kernels of the nonlinear plant (thesis §3.2-§3.3).
 
 State vector layout (`y`, float64, length 6 n_f + 13), all in eci axes unless noted, positions
 and velocities RELATIVE TO THE ANALYTIC REFERENCE ORBIT POINT r_ref(t) (a freely falling,

@@ -152,7 +152,7 @@ def build_geometry(params: PlantParameters) -> PlantGeometry:
             tris += [(c00, c01, cc), (c01, c11, cc), (c11, c10, cc), (c10, c00, cc)]
     triangles = np.array(tris, dtype=np.int64)
 
-    # masses: 1/3 of each triangle per vertex (thesis unspecified; notes §5.1.4)
+    # masses: 1/3 of each triangle per vertex (the thesis does not specify the masses)
     areal = mem.density_kg_m3 * mem.thickness_m
     membrane_mass = np.zeros(n_p)
     for tri in triangles:

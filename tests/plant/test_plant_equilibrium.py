@@ -31,7 +31,7 @@ def test_residual_and_prestrain(plant: MembranePlant) -> None:
     assert eq.residual_n < 1e-9  # N; centripetal loads are ~1e-4 N
     assert eq.last_step_m < 1e-12
     assert eq.iterations < 20
-    assert -1e-7 < eq.strain_min < 0.0 < eq.strain_max < 1e-6  # pre-strain ~1e-7 (notes §6.4)
+    assert -1e-7 < eq.strain_min < 0.0 < eq.strain_max < 1e-6  # pre-strain ~1e-7 (thesis §3.4.4)
     assert eq.slack_element_count == 28  # outer boundary-normal edges + corner half-diagonals
     np.testing.assert_allclose(eq.positions_body[:, 2], 0.0, atol=0.0)  # flat
     rest = plant.geometry.rest_positions_body

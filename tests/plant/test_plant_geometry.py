@@ -1,4 +1,4 @@
-"""Grid, element, wire and mass bookkeeping; spring constants vs thesis_model.md §5.3 / §10.2."""
+"""Grid, element, wire and mass bookkeeping; spring constants vs thesis §3.2.1 (3-10)-(3-13) and Table 4-1."""
 
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ def test_hub_lumping(geo: PlantGeometry) -> None:
     np.testing.assert_allclose(geo.hub_centre_of_mass_body, 0.0, atol=1e-12)  # symmetric layout A
     pos = geo.rest_positions_body
     i_s = 94.4 + float((geo.particle_mass_kg * (pos[:, 0] ** 2 + pos[:, 1] ** 2)).sum())
-    assert i_s == pytest.approx(190.0, abs=1.0)  # notes §6.7 / §10.2: I_S ~ 190 kg m^2
+    assert i_s == pytest.approx(190.0, abs=1.0)  # thesis (3-81): I_S ~ 190 kg m^2
 
 
 def test_okuizumi_triangle_constants() -> None:
