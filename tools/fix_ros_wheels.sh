@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The ROS 2 wheels bake the build machine's /opt/python/cp311-cp311 include paths into their
-# CMake exports; point them at this venv's interpreter and numpy (toolchain.md §1, fix 6). Idempotent.
+# CMake exports; point them at this venv's interpreter and numpy. Idempotent.
 set -euo pipefail
 : "${VIRTUAL_ENV:?activate the venv first}"
 PYINC=$(python -c 'import sysconfig;print(sysconfig.get_paths()["include"])')
