@@ -1,4 +1,4 @@
-# acs_node parameters: modes and FDIR, actuator limits, the attitude estimator (docs/estimator.md)
+# acs_node parameters (schema: acs_node/schema.py): modes and FDIR, actuator limits, the attitude estimator (docs/estimator.md)
 # and the control laws (docs/control.md). The controllers' linear membrane model is computed at start-up
 # from the plant parameter file (sim_node/params/membrane.yaml, or the run's params/plant.yaml).
 acs_node:

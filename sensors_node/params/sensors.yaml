@@ -1,6 +1,6 @@
-# sensors_node parameters: the issue-3 sensor models (sensors_node/models/, docs/sensors.md).
-# Sources: [FF] firefly_mission.md §4.5 (the mission's sensor tables 22-26); [42] NASA 42 SC_Simple.txt;
-# [S2E] S2E component .ini files; [CJ] Crassidis & Junkins; [BSK] Basilisk (all via anchors.md §4);
+# sensors_node parameters: the sensor models (sensors_node/models/, docs/sensors.md); schema: sensors_node/schema.py.
+# Sources: [FF] Space Firefly design report (Nagoya Univ.), Sect. 4.3, Tables 22-26; [42] NASA 42
+# InOut/SC_Simple.txt; [S2E] S2E component .ini files; [CJ] Crassidis & Junkins; [BSK] Basilisk;
 # [choice] our choice where the sources give no number, with the reason beside it.
 # Angles in rad, rates in rad/s, fields in T, lengths in m, times in s, unless the key name says otherwise.
 sensors_node:
@@ -17,7 +17,7 @@ sensors_node:
       rrw_deg_hr_rthr: 0.0039              # deg/hr/sqrt(hr) rate random walk K [CJ sigma_u = sqrt(10)e-10
                                            # rad/s^1.5]
       bias_radps: [2.0e-05, -1.5e-05, 1.0e-05]   # rad/s constant bias (4.1, -3.1, 2.1 deg/hr) [choice,
-                                           # inside the 10 deg/hr MEKF prior of anchors.md §4]
+                                           # inside the 10 deg/hr turn-on part of the MEKF's initial_bias_sigma_radps]
       bias_turn_on_std_radps: 0.0          # rad/s run-to-run bias spread drawn from the seed [choice:
                                            # off by default; 4.85e-5 = 10 deg/hr for Monte Carlo]
       scale_factor_ppm: [100.0, -100.0, 100.0]   # ppm per axis [42: 100 ppm]
