@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from acs_node.control.controller import Controllers
+from acs_node.control.law import ControlInput
 from acs_node.estimation.estimator import AttitudeEstimator
 from acs_node.estimation.mag_calibration import own_field
 from acs_node.fdir import Fdir
@@ -216,20 +217,34 @@ class FlightSoftware:
         elif self.modes.mode == SAFE or q is None or b is None or r is None or v is None:
             if b is not None:  # SAFE damps with rate and field only: attitude and orbit may be unknown
                 unknown = np.zeros(3)
-                dipole, currents, saturated, _ = self.controllers.safe(
-                    q if q is not None else np.array([0.0, 0.0, 0.0, 1.0]),
-                    rate,
-                    b,
-                    r if r is not None else unknown,
-                    v if v is not None else unknown,
-                    None,
-                    None,
-                    now_s,
+                cmd = self.controllers.command(
+                    SAFE,
+                    ControlInput(
+                        attitude_body_to_eci=q if q is not None else np.array([0.0, 0.0, 0.0, 1.0]),
+                        rate_body_radps=rate,
+                        field_body_t=b,
+                        position_eci_m=r if r is not None else unknown,
+                        velocity_eci_mps=v if v is not None else unknown,
+                        time_s=now_s,
+                    ),
                 )
+                dipole, currents, saturated = cmd.mtq_dipole_body_am2, cmd.loop_currents_a, cmd.saturated
         else:
             modal = self.controllers.estimate(q, rate, r, v, self._camera_for_model(), now_s, target)
-            law = self.controllers.nominal if self.modes.mode == NOMINAL else self.controllers.maneuver
-            dipole, currents, saturated, _ = law(q, rate, b, r, v, modal, target, now_s)
+            cmd = self.controllers.command(
+                self.modes.mode,
+                ControlInput(
+                    attitude_body_to_eci=q,
+                    rate_body_radps=rate,
+                    field_body_t=b,
+                    position_eci_m=r,
+                    velocity_eci_mps=v,
+                    time_s=now_s,
+                    modal_estimate=modal,
+                    target_spin_axis_eci=target,
+                ),
+            )
+            dipole, currents, saturated = cmd.mtq_dipole_body_am2, cmd.loop_currents_a, cmd.saturated
         dipole = np.asarray(dipole, dtype=float)
         currents = np.asarray(currents, dtype=float)
         if not (np.all(np.isfinite(dipole)) and np.all(np.isfinite(currents))):

@@ -1,14 +1,16 @@
-"""Façade: the three ACS control modes on top of the thesis laws (docs/control.md).
+"""Façade: the mode -> law map of the three ACS control modes on top of the thesis laws (docs/control.md).
 
     ctl = Controllers(params, membrane_yaml_path)          # params: the `control` fragment dict (or None)
     est = ctl.estimate(q, rate, r, v, camera_disp, t, target_eci=None)   # None target -> nadir
-    m, I, saturated, diag = ctl.maneuver(q, rate, b_body, r, v, est, target_eci, t)
-    m, I, saturated, diag = ctl.nominal(q, rate, b_body, r, v, est, None, t)
-    m, I, saturated, diag = ctl.safe(q, rate, b_body, r, v, est, None, t)
+    inp = ControlInput(q, rate, b_body, r, v, t, modal_estimate=est, target_spin_axis_eci=target_eci)
+    cmd = ctl.command(MANEUVER, inp)      # mode: membrane_sil.commands SAFE | NOMINAL | MANEUVER
+    cmd.mtq_dipole_body_am2, cmd.loop_currents_a, cmd.saturated, cmd.diagnostics
 
+`ctl.laws` maps every mode of membrane_sil.commands to its `ControlLaw` (law.py, laws.py); `command`
+resets every law's state when the mode changes, then runs the mode's law.
 q: body -> eci (x, y, z, w); rate: body rad/s; b_body: measured field, T, body axes; r, v: eci m, m/s;
-est: `ModalEstimate` (or None: estimated here from attitude only); target_eci: unit spin-axis target.
-Returns mtq_dipole_body[3] (A m²), loop_currents[n_loops] (A), saturated, diagnostics.
+est: `ModalEstimate` (or None: estimated by the law from attitude only); target_eci: unit spin-axis target
+(MANEUVER: None = orbit normal; NOMINAL: always nadir; SAFE: unused).
 """
 
 from __future__ import annotations
@@ -19,18 +21,19 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from acs_node.control.allocation import ActuatorLimits, clip_to_limits, split_command
+from acs_node.control.allocation import ActuatorLimits
 from acs_node.control.config import DEFAULT_MEMBRANE_YAML
 from acs_node.control.feedforward import EarthPointingFeedForward, SplitAnalysis, vibration_free_loop_share
-from acs_node.control.frames import orbit_elements
+from acs_node.control.law import ControlCommand, ControlInput, ControlLaw
+from acs_node.control.laws import EarthPointingLaw, SafeLaw, SpinAxisManeuverLaw, estimate_toward, nadir
 from acs_node.control.membrane_model import MembraneModel
 from acs_node.control.modal_estimate import ModalEstimate, ModalEstimator
 from acs_node.control.pseudo_inverse_pid import PidGains, PseudoInversePID, SpinHold
 from acs_node.control.safe import SafeController, SafeGains
 from membrane_sil import membrane_layout
+from membrane_sil.commands import MANEUVER, NOMINAL, SAFE
 
 FloatArray = NDArray[np.float64]
-Command = tuple[FloatArray, FloatArray, bool, dict[str, Any]]
 
 DEFAULTS: dict[str, Any] = {
     "n_modes": 10,
@@ -154,20 +157,41 @@ class Controllers:
         self.estimator = ModalEstimator(
             self.model, n, self.camera_indices, float(est["attitude_weight_m"]), float(est["rate_filter_s"])
         )
-        self._last_mode: str | None = None
+        self.laws: dict[int, ControlLaw] = {
+            SAFE: SafeLaw(self.safe_ctl, self.limits, self.n_loops),
+            NOMINAL: EarthPointingLaw(
+                self.pid["nominal"],
+                self.ff,
+                self.estimator,
+                self.limits,
+                self.n_loops,
+                use_feedforward=bool(nom["feedforward"]),
+                use_feedback=bool(nom["feedback"]),
+            ),
+            MANEUVER: SpinAxisManeuverLaw(self.pid["maneuver"], self.estimator, self.limits, self.n_loops),
+        }
+        self._last_mode: int | None = None
 
-    # ------------------------------------------------------------------ helpers
-    def _enter(self, mode: str) -> None:
+    # ------------------------------------------------------------------ modes
+    def law(self, mode: int) -> ControlLaw:
+        """The law of `mode` (membrane_sil.commands SAFE | NOMINAL | MANEUVER)."""
+        try:
+            return self.laws[mode]
+        except KeyError:
+            raise ValueError(f"no control law for mode {mode!r}") from None
+
+    def command(self, mode: int, inp: ControlInput) -> ControlCommand:
+        """Run `mode`'s law; on a mode change every law's state (PID integrals, ...) is reset first."""
+        law = self.law(mode)
         if mode != self._last_mode:
-            for pid in self.pid.values():
-                pid.reset()
-            self.safe_ctl.reset()
+            for each in self.laws.values():
+                each.reset()
             self._last_mode = mode
+        return law.command(inp)
 
     @staticmethod
     def nadir(r_eci: ArrayLike) -> FloatArray:
-        r = np.asarray(r_eci, dtype=float)
-        return -r / np.linalg.norm(r)
+        return nadir(r_eci)
 
     def estimate(
         self,
@@ -180,92 +204,6 @@ class Controllers:
         target_eci: ArrayLike | None = None,
     ) -> ModalEstimate:
         """Modal estimate relative to `target_eci` (None: nadir, rotating at the orbit rate)."""
-        if target_eci is None:
-            n_o, _, h = orbit_elements(r_eci, v_eci)
-            return self.estimator.estimate(
-                q_body_eci, rate_body, self.nadir(r_eci), camera_displacement_body, time_s, n_o * h
-            )
-        return self.estimator.estimate(q_body_eci, rate_body, target_eci, camera_displacement_body, time_s)
-
-    def _finish(self, u: FloatArray, sat: bool, diag: dict[str, Any]) -> Command:
-        m, cur = split_command(u, self.n_loops)
-        return m, cur, sat, diag
-
-    # ------------------------------------------------------------------ modes
-    def safe(
-        self,
-        q_body_eci: ArrayLike,
-        rate_body: ArrayLike,
-        b_body: ArrayLike,
-        r_eci: ArrayLike,
-        v_eci: ArrayLike,
-        modal: ModalEstimate | None,
-        target_eci: ArrayLike | None,
-        time_s: float,
-    ) -> Command:
-        self._enter("safe")
-        m, sat, diag = self.safe_ctl.command(rate_body, b_body, time_s, self.limits)
-        return m, np.zeros(self.n_loops), sat, {"mode": "safe", **diag}
-
-    def maneuver(
-        self,
-        q_body_eci: ArrayLike,
-        rate_body: ArrayLike,
-        b_body: ArrayLike,
-        r_eci: ArrayLike,
-        v_eci: ArrayLike,
-        modal: ModalEstimate | None,
-        target_eci: ArrayLike | None,
-        time_s: float,
-    ) -> Command:
-        """§9.2 pseudo-inverse PID toward a fixed spin-axis target (eci; None = orbit normal)."""
-        self._enter("maneuver")
-        if target_eci is None:
-            target_eci = orbit_elements(r_eci, v_eci)[2]
-        est = modal or self.estimate(q_body_eci, rate_body, r_eci, v_eci, None, time_s, target_eci)
-        res, force = self.pid["maneuver"].step(est.z, est.z_dot, b_body, time_s, self.limits)
-        return self._finish(
-            res.u,
-            res.saturated,
-            {
-                "mode": "maneuver",
-                "error_deg": float(np.degrees(est.tilt_rad)),
-                "modal_force": force,
-                "residual": res.residual,
-                "z": est.z,
-            },
+        return estimate_toward(
+            self.estimator, q_body_eci, rate_body, r_eci, v_eci, camera_displacement_body, time_s, target_eci
         )
-
-    def nominal(
-        self,
-        q_body_eci: ArrayLike,
-        rate_body: ArrayLike,
-        b_body: ArrayLike,
-        r_eci: ArrayLike,
-        v_eci: ArrayLike,
-        modal: ModalEstimate | None,
-        target_eci: ArrayLike | None,
-        time_s: float,
-    ) -> Command:
-        """§9.1 Earth pointing: feed-forward (5-9)/(5-10) + pseudo-inverse PID on the residual to nadir."""
-        self._enter("nominal")
-        cfg = self.cfg["nominal"]
-        n_in = 4 if self.cfg["current_mode"] == "common" else 3 + self.n_loops
-        off = np.zeros(n_in)
-        ff = self.ff.compute(r_eci, v_eci)
-        if cfg["feedforward"]:
-            off[2], off[3:] = ff.mtq_z_am2, ff.current_a
-        est = modal or self.estimate(q_body_eci, rate_body, r_eci, v_eci, None, time_s, None)
-        diag: dict[str, Any] = {
-            "mode": "nominal",
-            "error_deg": float(np.degrees(est.tilt_rad)),
-            "ff_mtq_z_am2": ff.mtq_z_am2,
-            "ff_current_a": ff.current_a,
-            "ff_loop_share": self.ff.loop_share,
-        }
-        if cfg["feedback"]:
-            res, _ = self.pid["nominal"].step(est.z, est.z_dot, b_body, time_s, self.limits, offset=off)
-            u, sat = res.u, res.saturated
-        else:
-            u, sat = clip_to_limits(off, self.limits)
-        return self._finish(u, sat, diag)

@@ -25,8 +25,10 @@ import numpy as np
 
 from acs_node.control.config import load_control_params
 from acs_node.control.controller import Controllers
+from acs_node.control.law import ControlInput
 from membrane_sil import membrane_layout
 from membrane_sil import quaternion as Q
+from membrane_sil.commands import MANEUVER, NOMINAL
 from sim_node.plant.membrane_plant import MembranePlant
 from sim_node.plant_interface import ActuatorInput
 
@@ -97,16 +99,20 @@ def run(
                 tr.time_s,
                 None,
             )
-            m, cur, sat, _ = ctl.nominal(
-                tr.hub_attitude_eci,
-                tr.hub_angular_velocity_body,
-                b_body,
-                tr.position_eci,
-                tr.velocity_eci,
-                est,
-                None,
-                tr.time_s,
+            cmd = ctl.command(
+                NOMINAL,
+                ControlInput(
+                    tr.hub_attitude_eci,
+                    tr.hub_angular_velocity_body,
+                    b_body,
+                    tr.position_eci,
+                    tr.velocity_eci,
+                    tr.time_s,
+                    modal_estimate=est,
+                    target_spin_axis_eci=None,
+                ),
             )
+            m, cur, sat = cmd.mtq_dipole_body_am2, cmd.loop_currents_a, cmd.saturated
         else:
             h = np.cross(tr.position_eci, tr.velocity_eci)
             h /= np.linalg.norm(h)
@@ -120,16 +126,20 @@ def run(
                 h,
             )
             err = float(np.degrees(np.arccos(np.clip(tr.spin_axis_eci @ h, -1, 1))))
-            m, cur, sat, _ = ctl.maneuver(
-                tr.hub_attitude_eci,
-                tr.hub_angular_velocity_body,
-                b_body,
-                tr.position_eci,
-                tr.velocity_eci,
-                est,
-                h,
-                tr.time_s,
+            cmd = ctl.command(
+                MANEUVER,
+                ControlInput(
+                    tr.hub_attitude_eci,
+                    tr.hub_angular_velocity_body,
+                    b_body,
+                    tr.position_eci,
+                    tr.velocity_eci,
+                    tr.time_s,
+                    modal_estimate=est,
+                    target_spin_axis_eci=h,
+                ),
             )
+            m, cur, sat = cmd.mtq_dipole_body_am2, cmd.loop_currents_a, cmd.saturated
         corner = float(
             np.max(np.abs(tr.membrane_positions_body[corners, 2] - plant.membrane_reference_body[corners, 2]))
         )

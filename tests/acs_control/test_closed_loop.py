@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 
 from acs_node.control.controller import Controllers
+from acs_node.control.law import ControlInput
+from membrane_sil.commands import MANEUVER, NOMINAL, SAFE
 from tests.acs_control.closed_loop_check import run
 
 
@@ -20,12 +22,14 @@ def test_facade_api_shapes_and_limits() -> None:
     r, v = np.array([7.371e6, 0.0, 0.0]), np.array([0.0, 7350.0, 0.0])
     b = np.array([2e-5, -1e-5, -1.9e-5])
     w = np.array([0.0, 0.0, 0.1])
-    for fn in (ctl.safe, ctl.nominal, ctl.maneuver):
-        m, cur, sat, diag = fn(q, w, b, r, v, None, np.array([0.0, 0.17, 0.98]), 0.0)
-        assert m.shape == (3,) and cur.shape == (4,) and isinstance(sat, bool) and "mode" in diag
+    inp = ControlInput(q, w, b, r, v, 0.0, target_spin_axis_eci=np.array([0.0, 0.17, 0.98]))
+    for mode in (SAFE, NOMINAL, MANEUVER):
+        cmd = ctl.command(mode, inp)
+        m, cur = cmd.mtq_dipole_body_am2, cmd.loop_currents_a
+        assert m.shape == (3,) and cur.shape == (4,) and isinstance(cmd.saturated, bool)
+        assert "mode" in cmd.diagnostics
         assert np.all(np.abs(m) <= 1000.0 + 1e-9) and np.all(np.abs(cur) <= 5.0 + 1e-12)
-    m, cur, _, _ = ctl.safe(q, w, b, r, v, None, None, 0.0)
-    assert np.all(cur == 0.0)
+    assert np.all(ctl.command(SAFE, ControlInput(q, w, b, r, v, 0.0)).loop_currents_a == 0.0)
 
 
 def test_maneuver_error_decreases_100s() -> None:

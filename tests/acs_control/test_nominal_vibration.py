@@ -13,8 +13,10 @@ import pytest
 from acs_node.control.config import load_control_params
 from acs_node.control.controller import Controllers
 from acs_node.control.feedforward import EarthPointingFeedForward, vibration_free_loop_share
+from acs_node.control.law import ControlInput
 from acs_node.control.membrane_model import MembraneModel
 from membrane_sil import membrane_layout
+from membrane_sil.commands import NOMINAL
 from tests.acs_control.closed_loop_check import run
 from tests.acs_control.orbits import circular_orbit
 
@@ -56,7 +58,8 @@ def test_nominal_default_is_vibration_free() -> None:
     r, v = circular_orbit(0.0)
     b = np.array([0.0, 0.0, 0.0])
     q = np.array([0.0, 0.0, 0.0, 1.0])
-    m, cur, sat, diag = ctl.nominal(q, np.array([0.0, 0.0, 0.1]), b, r, v, None, None, 0.0)
+    cmd = ctl.command(NOMINAL, ControlInput(q, np.array([0.0, 0.0, 0.1]), b, r, v, 0.0))
+    m, cur, sat, diag = cmd.mtq_dipole_body_am2, cmd.loop_currents_a, cmd.saturated, cmd.diagnostics
     assert diag["ff_loop_share"] < 0.95 and not sat
     assert 530.0 < diag["ff_mtq_z_am2"] < 580.0 and 1.8 < diag["ff_current_a"] < 2.0
     assert m[2] == pytest.approx(diag["ff_mtq_z_am2"]) and cur == pytest.approx(diag["ff_current_a"])
