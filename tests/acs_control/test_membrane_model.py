@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from acs_node.control.config import DEFAULT_MEMBRANE_YAML, load_yaml
 from acs_node.control.membrane_model import MembraneModel, okuizumi_constants
 
 
@@ -62,3 +63,20 @@ def test_ur_modes_have_no_stiffness(model: MembraneModel) -> None:
     """Modes 3-4 (out-of-plane translation, spin rotation): zero stiffness (V4)."""
     _, _, k = model.modal_matrices(4)
     assert np.abs(np.diag(k)[2:4]).max() < 1e-8
+
+
+def test_model_is_the_composition_of_its_modules(model: MembraneModel) -> None:
+    """The concern modules, called on the model's own pieces, give the model's arrays exactly."""
+    from acs_node.control.membrane_equilibrium import solve_equilibrium
+    from acs_node.control.membrane_geometry import build_geometry
+    from acs_node.control.membrane_linearisation import measurement_matrix, n_q
+
+    geo = build_geometry(load_yaml(DEFAULT_MEMBRANE_YAML))
+    assert np.array_equal(geo.masses, model.masses) and geo.elements == model.elements
+    eq = solve_equilibrium(geo.design, geo.masses, geo.free_nodes, geo.hub_mass, geo.elements, geo.spin_rate)
+    assert np.array_equal(eq.positions, model.equilibrium) and np.array_equal(eq.slack, model.slack)
+    assert n_q(geo) == model.n_q == model.M.shape[0] == model.Phi.shape[0]
+    idx = np.array([0, 20, 220], dtype=np.int64)
+    assert np.array_equal(
+        measurement_matrix(geo, model.equilibrium, model.J_nodes, idx), model.measurement_matrix(idx)
+    )
