@@ -11,7 +11,7 @@ Built once at start-up from the plant PARAMETER FILE (plain YAML; no plant code 
   q = [θ (3), t (3), u (3 per free particle)] in the frame spinning at ω_s; the generalised forces of
   the inputs and of the precession load, the harmonic response and the camera's measurement map;
 * `membrane_modes`: unconstrained mass-normalised modes (§6.9) with the 4 analytic rigid modes
-  first (thesis Fig. 4-2), modal matrices, the state matrix (4-9) and the input maps (§8.3).
+  first (thesis Fig. 4-2), modal matrices, the state matrix (4-9) and the input maps ((5-13), (A-92)–(A-95)).
 
 `MembraneModel` keeps the attribute and method names of the former single class (design, masses,
 equilibrium, M, G, K, J_nodes, Phi, ..., input_force_maps, measurement_matrix, ...).
@@ -223,7 +223,8 @@ class MembraneModel:
         return [k for k in range(n_modes) if self.groups[k] == group]
 
     def input_force_maps(self, n_modes: int) -> tuple[FloatArray, FloatArray]:
-        """Body field B -> modal forces of a unit MTQ dipole per axis / unit current per loop (thesis (5-13), (A-92)–(A-95))."""
+        """Body field B -> modal forces of a unit MTQ dipole per axis / unit current per loop
+        (thesis (5-13), (A-92)–(A-95))."""
         return modes_.input_force_maps(self.geometry, self.equilibrium, self.linear, self.Phi, n_modes)
 
     def loop_force_map_q(self, loop: int) -> FloatArray:

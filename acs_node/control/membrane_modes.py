@@ -1,4 +1,4 @@
-"""Unconstrained modal model of the FSW's linear membrane model (thesis §6.9, (3-127)–(3-135), §8.3).
+"""Unconstrained modal model of the FSW's linear membrane model (thesis §6.9, (3-127)–(3-135)).
 
 * Modes: mass-normalised Φ from the generalised eigenproblem K Φ = M Φ λ (G ignored, as in the
   thesis's unconstrained modes). Modes 1–4 are the analytic rigid modes — in-plane translations x, y
@@ -9,7 +9,8 @@
   else um (out-of-plane) or ip (in-plane) by the larger particle displacement norm.
 * Modal matrices of the first N modes: M_u = Φᵀ M Φ (= I), C_u0 = Φᵀ G Φ (skew), K_u0 = Φᵀ K Φ
   (diagonal); the state matrix (4-9), corrected: [[0, I], [−M_u⁻¹ K_u0, −M_u⁻¹ C_u0]].
-* Input maps (thesis (5-13), (A-92)–(A-95)): the modal forces F_u of a unit MTQ dipole along body axis k and of a unit
+* Input maps (thesis (5-13), (A-92)–(A-95)): the modal forces F_u of a unit MTQ dipole along body
+  axis k and of a unit
   current in loop l are linear in the body field B (undeformed wires, uniform field;
   (A-92)–(A-95) without the δα, y terms).
 
