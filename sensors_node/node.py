@@ -11,31 +11,10 @@ from typing import Any
 import numpy as np
 
 from membrane_sil import rosnode
+from membrane_sil.sensor_channels import BY_SENSOR
 from membrane_sil.topics import GRAPH_NODES, SENSOR_TOPICS, SENSORS
 from sensors_node.models import SensorSuite
 from sensors_node.types import Measurement, TruthSample
-
-TOPIC_OF = {
-    "gyro": "/sensors/imu",
-    "star_tracker": "/sensors/star_tracker",
-    "magnetometer": "/sensors/magnetometer",
-    "gps": "/sensors/gps",
-    "membrane_camera": "/sensors/membrane_camera",
-    "sun_sensor": "/sensors/sun",
-    "mtq_telemetry": "/sensors/mtq_telemetry",
-}
-
-
-def _vec(v: Any, a: Any) -> None:
-    v.x, v.y, v.z = float(a[0]), float(a[1]), float(a[2])
-
-
-def _quat(q_msg: Any, q: Any) -> None:
-    q_msg.x, q_msg.y, q_msg.z, q_msg.w = (float(c) for c in q)
-
-
-def _v(m: Any) -> np.ndarray:
-    return np.array([m.x, m.y, m.z])
 
 
 def truth_sample(msg: Any) -> TruthSample:
@@ -74,66 +53,13 @@ class SensorsNode:
         self.classes = {t: type(rosnode.msg_class(rosnode.BY_NAME[t].msgtype)()) for t in SENSOR_TOPICS}
 
     def _to_msg(self, m: Measurement) -> tuple[str, Any]:
-        topic = TOPIC_OF[m.sensor]
-        msg = self.classes[topic]()
+        """The measurement's message, by its row of the channel table."""
+        channel = BY_SENSOR[m.sensor]
+        msg = self.classes[channel.topic]()
         rosnode.stamp(msg.header, m.time_ns)
-        v = m.value
-        if m.sensor == "gyro":
-            msg.header.frame_id = "body"
-            _vec(msg.angular_velocity, v["angular_velocity"])
-            msg.angular_velocity_covariance = [
-                v["variance"],
-                0.0,
-                0.0,
-                0.0,
-                v["variance"],
-                0.0,
-                0.0,
-                0.0,
-                v["variance"],
-            ]
-            msg.orientation_covariance[0] = -1.0  # no orientation (REP 145)
-            msg.linear_acceleration_covariance[0] = -1.0
-        elif m.sensor == "star_tracker":
-            msg.header.frame_id = "eci"
-            _quat(msg.orientation, v["orientation"])
-            msg.valid = bool(v["valid"])
-            msg.status = int(v["status"])
-            _vec(msg.sigma, v["sigma"])
-        elif m.sensor == "magnetometer":
-            msg.header.frame_id = "body"
-            _vec(msg.magnetic_field, v["field"])
-            msg.magnetic_field_covariance = [
-                v["variance"],
-                0.0,
-                0.0,
-                0.0,
-                v["variance"],
-                0.0,
-                0.0,
-                0.0,
-                v["variance"],
-            ]
-        elif m.sensor == "gps":
-            msg.header.frame_id = "eci"
-            msg.fix_status = msg.FIX if v["fix"] else msg.NO_FIX
-            _vec(msg.position, v["position"])
-            _vec(msg.velocity, v["velocity"])
-            msg.position_sigma_m = float(v["position_sigma_m"])
-            msg.velocity_sigma_mps = float(v["velocity_sigma_mps"])
-        elif m.sensor == "mtq_telemetry":
-            msg.header.frame_id = "body"
-            _vec(msg.vector, v["dipole"])
-        elif m.sensor == "sun_sensor":
-            msg.header.frame_id = "body"
-            _vec(msg.sun_direction_body, v["direction"])
-            msg.valid = bool(v["valid"])
-        elif m.sensor == "membrane_camera":
-            msg.header.frame_id = "body"
-            msg.valid = bool(v["valid"])
-            msg.particle_indices = [int(i) for i in v["indices"]]
-            msg.edge_displacement_body = [float(x) for x in np.ravel(v["displacement"])]
-        return topic, msg
+        msg.header.frame_id = channel.frame_id
+        channel.to_message(m.value, msg)
+        return channel.topic, msg
 
     def _on_truth(self, truth_msg: Any) -> None:
         from membrane_sil_interfaces.msg import StepSync
