@@ -2,7 +2,8 @@
 actuator command, status and estimate out. Runs unchanged in acs_node and in `sil replay --acs`.
 
 Per step: feed the step's measurements to the attitude estimator (multiplicative EKF, on-board
-field and orbit models: acs_node/estimation, docs/estimator.md) in stamp order; run FDIR; execute
+field and orbit models: acs_node/estimation, docs/estimator.md) in stamp order, equal stamps in the
+estimator ranks of the channel table (membrane_sil/sensor_channels.py); run FDIR; execute
 due time-tagged commands; compute the target; run the mode's control law (acs_node/control,
 docs/control.md); respect the actuator limits.
 """
@@ -10,6 +11,7 @@ docs/control.md); respect the actuator limits.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -34,29 +36,34 @@ from membrane_sil.commands import (
     TARGET_ORBIT,
     ModeRequest,
 )
+from membrane_sil.sensor_channels import CHANNELS, ESTIMATOR_CHANNELS
 
 FloatArray = NDArray[np.float64]
 DEFAULT_MEMBRANE_PARAMS = Path(__file__).resolve().parent.parent / "sim_node" / "params" / "membrane.yaml"
-# order of measurements with equal stamps: the gyro propagates first
-_ORDER = {"gyro": 0, "star_tracker": 1, "magnetometer": 2, "gps": 3, "sun_sensor": 4}
+
+
+def _no_samples() -> dict[str, list[tuple[Any, ...]]]:
+    return {c.sensor: [] for c in CHANNELS}
 
 
 @dataclass
 class SensorFrame:
-    """Everything the sensors delivered for one control step (each item stamped)."""
+    """Everything the sensors delivered for one control step: for each sensor of the channel table
+    (membrane_sil/sensor_channels.py), its inputs in arrival order, each `(stamp_ns, *values)` with the
+    values of the row's `from_message`."""
 
     time_ns: int
     step: int
-    gyro: list[tuple[int, FloatArray]] = field(default_factory=list)
-    star_tracker: list[tuple[int, FloatArray, bool, FloatArray]] = field(default_factory=list)
-    # stamps of star-tracker samples without a solution for a reason the tracker reports as nominal
-    # (Sun/Earth exclusion, capture rate, re-acquisition): predictable outages, not a lost sensor
-    star_tracker_explained: list[int] = field(default_factory=list)
-    magnetometer: list[tuple[int, FloatArray]] = field(default_factory=list)
-    gps: list[tuple[int, FloatArray, FloatArray, bool]] = field(default_factory=list)
-    membrane_camera: list[tuple[int, FloatArray, FloatArray, bool]] = field(default_factory=list)
-    sun_sensor: list[tuple[int, FloatArray, bool]] = field(default_factory=list)
-    mtq_telemetry: list[tuple[int, FloatArray]] = field(default_factory=list)
+    samples: dict[str, list[tuple[Any, ...]]] = field(default_factory=_no_samples)
+
+    def add(self, sensor: str, t_ns: int, values: tuple[Any, ...]) -> None:
+        self.samples[sensor].append((t_ns, *values))
+
+    @property
+    def star_tracker_explained(self) -> list[int]:
+        """Stamps of star-tracker samples without a solution for a reason the tracker reports as nominal
+        (Sun/Earth exclusion, capture rate, re-acquisition): predictable outages, not a lost sensor."""
+        return [t for t, _, _, _, explained in self.samples["star_tracker"] if explained]
 
 
 @dataclass
@@ -116,19 +123,26 @@ class FlightSoftware:
 
     # -- estimation -----------------------------------------------------------------------------
     def _feed(self, frame: SensorFrame) -> None:
-        items: list[tuple[int, int, str, tuple[Any, ...]]] = []
-        items += [(t, _ORDER["gyro"], "gyro", (w,)) for t, w in frame.gyro]
-        items += [(t, _ORDER["star_tracker"], "star_tracker", (q, v, s)) for t, q, v, s in frame.star_tracker]
         own = self._own_field()
-        items += [(t, _ORDER["magnetometer"], "magnetometer", (b - own,)) for t, b in frame.magnetometer]
-        items += [(t, _ORDER["gps"], "gps", (r, v, f)) for t, r, v, f in frame.gps]
-        items += [(t, _ORDER["sun_sensor"], "sun_sensor", (d, v)) for t, d, v in frame.sun_sensor]
+        # what the flight software does to an input before the estimator's method of the same name sees
+        # it; the other sensors' inputs are passed as they are
+        prepare: dict[str, Callable[..., tuple[Any, ...]]] = {
+            "star_tracker": lambda q, valid, sigma, _explained: (q, valid, sigma),  # `explained`: FDIR's
+            "magnetometer": lambda b: (b - own,),  # without our own MTQ and loop fields
+        }
+        items: list[tuple[int, int, str, tuple[Any, ...]]] = []
+        for channel in ESTIMATOR_CHANNELS:  # in estimator rank order (membrane_sil/sensor_channels.py)
+            rank, kind = int(channel.estimator_rank or 0), channel.sensor
+            prep = prepare.get(kind)
+            for t, *values in frame.samples[kind]:
+                items.append((t, rank, kind, prep(*values) if prep else tuple(values)))
         est = self.estimator
         for t, _, kind, args in sorted(items, key=lambda i: (i[0], i[1])):
             getattr(est, kind)(t, *args)
-        if frame.magnetometer:
-            self.b_last = frame.magnetometer[-1][1] - own
-        for _, indices, displacement, valid in frame.membrane_camera:
+        magnetometer = frame.samples["magnetometer"]
+        if magnetometer:
+            self.b_last = magnetometer[-1][1] - own
+        for _, indices, displacement, valid in frame.samples["membrane_camera"]:
             if valid:
                 self.camera = (np.asarray(indices), np.asarray(displacement))
 
@@ -190,13 +204,14 @@ class FlightSoftware:
         est = self.estimator
         valid = bool(est.valid)
         q = est.attitude_eci if valid else None
-        rate = est.rate_body if valid else (frame.gyro[-1][1] if frame.gyro else np.zeros(3))
+        gyro = frame.samples["gyro"]
+        rate = est.rate_body if valid else (gyro[-1][1] if gyro else np.zeros(3))
         for event in self.fdir.check(
             frame.time_ns,
             rate,
-            [t for t, _ in frame.gyro],
-            [t for t, _, ok, _ in frame.star_tracker if ok] + frame.star_tracker_explained,
-            [m for _, m in frame.mtq_telemetry],
+            [t for t, _ in gyro],
+            [t for t, _, ok, _, _ in frame.samples["star_tracker"] if ok] + frame.star_tracker_explained,
+            [m for _, m in frame.samples["mtq_telemetry"]],
             self.mtq_in_force,
             estimator_diverged=bool(est.diverged),
         ):
