@@ -5,6 +5,7 @@ data from the real sensor models. Prints median / p90 / max in ms; `--json FILE`
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import statistics
 import time
@@ -15,8 +16,15 @@ import numpy as np
 
 from acs_node.flight_software import FlightSoftware, SensorFrame
 from membrane_sil.commands import MANEUVER, TARGET_ORBIT, ModeRequest
+from membrane_sil.sensor_channels import BY_SENSOR
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def _message_class(msgtype: str) -> Any:
+    """'sensor_msgs/msg/Imu' -> the message class (no rclpy needed)."""
+    pkg, kind, name = msgtype.split("/")
+    return getattr(importlib.import_module(f"{pkg}.{kind}"), name)
 
 
 def _recorded_frames(steps: int, seed: int) -> tuple[list[SensorFrame], dict[str, Any]]:
@@ -46,28 +54,11 @@ def _recorded_frames(steps: int, seed: int) -> tuple[list[SensorFrame], dict[str
             tr.membrane_positions_body,
         )
         frame = SensorFrame(time_ns=t_ns, step=k)
-        for m in suite.sample(sample):
-            v = m.value
-            if m.sensor == "gyro":
-                frame.gyro.append((m.time_ns, np.asarray(v["angular_velocity"])))
-            elif m.sensor == "star_tracker":
-                frame.star_tracker.append(
-                    (m.time_ns, np.asarray(v["orientation"]), bool(v["valid"]), np.asarray(v["sigma"]))
-                )
-            elif m.sensor == "magnetometer":
-                frame.magnetometer.append((m.time_ns, np.asarray(v["field"])))
-            elif m.sensor == "gps":
-                frame.gps.append(
-                    (m.time_ns, np.asarray(v["position"]), np.asarray(v["velocity"]), bool(v["fix"]))
-                )
-            elif m.sensor == "membrane_camera":
-                frame.membrane_camera.append(
-                    (m.time_ns, np.asarray(v["indices"]), np.asarray(v["displacement"]), bool(v["valid"]))
-                )
-            elif m.sensor == "sun_sensor":
-                frame.sun_sensor.append((m.time_ns, np.asarray(v["direction"]), bool(v["valid"])))
-            elif m.sensor == "mtq_telemetry":
-                frame.mtq_telemetry.append((m.time_ns, np.asarray(v["dipole"])))
+        for m in suite.sample(sample):  # through the messages, as in the graph (channel table)
+            channel = BY_SENSOR[m.sensor]
+            msg = _message_class(channel.msgtype)()
+            channel.to_message(m.value, msg)
+            frame.add(channel.sensor, m.time_ns, channel.from_message(msg))
         frames.append(frame)
         plant.advance(period, ActuatorInput(np.zeros(3), np.zeros(plant.loop_count)))
     acs = P.load_ros_params(ROOT / "acs_node" / "params" / "acs.yaml", "acs_node")
