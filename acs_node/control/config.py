@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import yaml
+from membrane_sil import params as P
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_MEMBRANE_YAML = REPO_ROOT / "sim_node" / "params" / "membrane.yaml"
@@ -13,8 +13,8 @@ DEFAULT_CONTROL_YAML = REPO_ROOT / "acs_node" / "params" / "acs.yaml"
 
 
 def load_yaml(path: str | Path) -> dict[str, Any]:
-    with open(path, encoding="utf-8") as fh:
-        data = yaml.safe_load(fh)
+    """A parameter file through the project's one YAML loader (membrane_sil.params)."""
+    data = P.load_yaml(path)
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a mapping at top level")
     return data
