@@ -13,12 +13,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
+from acs_node.control.config import DEFAULT_MEMBRANE_YAML, control_params
 from acs_node.control.controller import Controllers
 from acs_node.control.law import ControlInput
 from acs_node.estimation.estimator import AttitudeEstimator
@@ -40,7 +40,6 @@ from membrane_sil.commands import (
 from membrane_sil.sensor_channels import CHANNELS, ESTIMATOR_CHANNELS
 
 FloatArray = NDArray[np.float64]
-DEFAULT_MEMBRANE_PARAMS = Path(__file__).resolve().parent.parent / "sim_node" / "params" / "membrane.yaml"
 
 
 def _no_samples() -> dict[str, list[tuple[Any, ...]]]:
@@ -100,13 +99,8 @@ class FlightSoftware:
         self.period_s = period_s
         self.modes = ModeManager()
         self.estimator = AttitudeEstimator(params["estimator"])
-        limits = params["limits"]
-        control = dict(params["control"])
-        control["limits"] = dict(control.get("limits", {})) | {
-            "mtq_dipole_am2": limits["mtq_dipole_am2"],
-            "loop_current_a": limits["loop_current_a"],
-        }
-        membrane = params.get("membrane_params_file") or str(DEFAULT_MEMBRANE_PARAMS)
+        control = control_params(params)
+        membrane = params.get("membrane_params_file") or str(DEFAULT_MEMBRANE_YAML)
         self.controllers = Controllers(control, membrane)  # the linear model, built from the parameter file
         self.loop_count = self.controllers.n_loops
         self.fdir = Fdir(params["fdir"])

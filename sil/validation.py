@@ -99,7 +99,7 @@ def simulate(
         mtq_dipole_body=np.asarray(mtq, dtype=float), loop_currents=np.full(plant.loop_count, current_a)
     )
     ref_z = plant.membrane_reference_body[CORNER, 2]
-    ws = plant.params.initial.spin_rate_rad_s
+    ws = plant.params.initial.spin_rate_radps
     n = round(duration_s / sample_s)
     t = np.zeros(n + 1)
     alpha = np.zeros((n + 1, 3))
@@ -164,7 +164,7 @@ def linear_modes(formulation: str = "reference") -> list[dict[str, Any]]:
     y0 = plant.state_vector()
     q0 = y0[ob + 6 : ob + 10].copy()
     r0 = quat.to_matrix(q0)
-    ws = plant.params.initial.spin_rate_rad_s
+    ws = plant.params.initial.spin_rate_radps
     om = np.array([0.0, 0.0, ws])
     cmd = plant.zero_command()
 
@@ -272,7 +272,7 @@ def feed_forward(inclination_deg: float) -> dict[str, float]:
     sum_mx2 = float(np.sum(m * r[:, 0] ** 2))
     i_s = p.hub.inertia_diag_kg_m2[2] + float(np.sum(m * (r[:, 0] ** 2 + r[:, 1] ** 2)))
     b0 = p.field.vacuum_permeability * p.field.dipole_moment_a_m2 / (4.0 * math.pi * p.orbit.radius_m**3)
-    n_o, w_s = p.orbit.mean_motion_rad_s, p.initial.spin_rate_rad_s
+    n_o, w_s = p.orbit.mean_motion_rad_s, p.initial.spin_rate_radps
     c = math.cos(math.radians(inclination_deg))
     a_w = float(np.sum(geo.loop_area_m2))
     return {
@@ -375,7 +375,7 @@ def quasi_static_corner_m(params: Any, tilt_deg: float) -> float:
     rho = math.sqrt(2.0) * 0.5 * params.membrane.side_m
     tilt = math.radians(tilt_deg)
     a_normal = 3.0 * n2 * rho * math.sin(tilt) * math.cos(tilt)
-    return a_normal / params.initial.spin_rate_rad_s**2
+    return a_normal / params.initial.spin_rate_radps**2
 
 
 def rows_gravity(formulation: str, duration_s: float) -> list[Row]:

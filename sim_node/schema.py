@@ -135,7 +135,9 @@ class Hub(Section):
 
 
 class PlantOrbit(Section):
-    altitude_m: float = key("circular altitude (a scenario's orbit.altitude_km replaces it)", "m", gt=0)
+    altitude_km: float = key(
+        "circular altitude (a scenario's orbit.altitude_km replaces it)", "km", ge=150, le=100000
+    )
     inclination_deg: float = key(
         "inclination (a scenario's orbit.inclination_deg replaces it)", "deg", ge=0, le=180
     )
@@ -163,7 +165,7 @@ class Physics(Section):
 
 
 class PlantInitial(Section):
-    spin_rate_rad_s: float = key(
+    spin_rate_radps: float = key(
         "spin rate (a scenario's initial.spin_rate_radps replaces it)", "rad/s", ge=0, le=1
     )
     base_attitude: Literal["orbit_plane", "lvlh"] = key(

@@ -20,16 +20,21 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
     return data
 
 
-def load_control_params(path: str | Path = DEFAULT_CONTROL_YAML) -> dict[str, Any]:
-    """The `control` block of acs.yaml, with the actuator limits (kept once, under `limits`) folded in."""
-    data = load_yaml(path)
-    try:
-        ros = data["acs_node"]["ros__parameters"]
-        control = dict(ros["control"])
-    except (KeyError, TypeError) as exc:
-        raise ValueError(f"{path}: missing acs_node.ros__parameters.control") from exc
+def control_params(acs: dict[str, Any]) -> dict[str, Any]:
+    """The `control` block of acs_node's parameters with the actuator limits (kept once, under the
+    top-level `limits`) folded in: what `Controllers` takes."""
+    control = dict(acs["control"])
     control["limits"] = dict(control.get("limits", {})) | {
-        "mtq_dipole_am2": ros["limits"]["mtq_dipole_am2"],
-        "loop_current_a": ros["limits"]["loop_current_a"],
+        "mtq_dipole_am2": acs["limits"]["mtq_dipole_am2"],
+        "loop_current_a": acs["limits"]["loop_current_a"],
     }
     return control
+
+
+def load_control_params(path: str | Path = DEFAULT_CONTROL_YAML) -> dict[str, Any]:
+    """`control_params` of the acs.yaml at `path`."""
+    data = load_yaml(path)
+    try:
+        return control_params(data["acs_node"]["ros__parameters"])
+    except (KeyError, TypeError) as exc:
+        raise ValueError(f"{path}: missing acs_node.ros__parameters.control or limits") from exc

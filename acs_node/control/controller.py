@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from acs_node.control.allocation import ActuatorLimits
-from acs_node.control.config import DEFAULT_MEMBRANE_YAML
+from acs_node.control.config import DEFAULT_MEMBRANE_YAML, load_control_params
 from acs_node.control.feedforward import EarthPointingFeedForward, SplitAnalysis, vibration_free_loop_share
 from acs_node.control.law import ControlCommand, ControlInput, ControlLaw
 from acs_node.control.laws import EarthPointingLaw, SafeLaw, SpinAxisManeuverLaw, estimate_toward, nadir
@@ -34,36 +34,6 @@ from membrane_sil import membrane_layout
 from membrane_sil.commands import MANEUVER, NOMINAL, SAFE
 
 FloatArray = NDArray[np.float64]
-
-DEFAULTS: dict[str, Any] = {
-    "n_modes": 10,
-    "current_mode": "common",
-    "limits": {"mtq_dipole_am2": 1000.0, "loop_current_a": 5.0, "strategy": "resolve", "rcond": 1.0e-6},
-    "maneuver": {
-        "gain_scale": 1.0,
-        "kp": None,
-        "kd": None,
-        "ki": None,
-        "spin_hold_gain_per_s": 2.0e-3,
-        "spin_hold_weight": 10.0,
-        "spin_hold_band_radps": 5.0e-3,
-    },
-    "nominal": {
-        "gain_scale": 1.0,
-        "kp": None,
-        "kd": None,
-        "ki": None,
-        "feedforward": True,
-        "feedback": True,
-        "feedforward_split": "vibration_free",
-        "loop_share": None,
-        "spin_hold_gain_per_s": 2.0e-3,
-        "spin_hold_weight": 10.0,
-        "spin_hold_band_radps": 0.0,
-    },
-    "safe": {"law": "rate", "nutation_gain_per_s": 0.05, "spin_gain_per_s": 2.0e-3, "bdot_gain": 2.0e8},
-    "estimator": {"camera_indices": None, "attitude_weight_m": 10.0, "rate_filter_s": 2.0},
-}
 
 
 def _merge(base: dict[str, Any], over: dict[str, Any] | None) -> dict[str, Any]:
@@ -118,7 +88,7 @@ class Controllers:
     def __init__(
         self, params: dict[str, Any] | None = None, membrane_yaml_path: str | Path | None = None
     ) -> None:
-        self.cfg = _merge(DEFAULTS, params)
+        self.cfg = _merge(load_control_params(), params)  # acs.yaml's control block: the one set of defaults
         self.model = MembraneModel.from_yaml(membrane_yaml_path or DEFAULT_MEMBRANE_YAML)
         n = int(self.cfg["n_modes"])
         self.limits = limits_from(self.cfg["limits"])

@@ -168,7 +168,7 @@ def build_geometry(p: dict[str, Any]) -> MembraneGeometry:
         elements=elements,
         loops=loops,
         loop_areas_m2=np.array(areas),
-        spin_rate=float(p["initial"]["spin_rate_rad_s"]),
+        spin_rate=float(p["initial"]["spin_rate_radps"]),
         hub_mass=hub_mass,
         hub_inertia=hub_inertia,
         hub_inertia_raw=raw_i,

@@ -48,7 +48,7 @@ hub:
                                 # both ends attached are dropped (wire elements are kept).
 
 orbit:
-  altitude_m: 1.0e+6             # 1.00e+3 km, circular (e = 0)
+  altitude_km: 1000.0           # 1.00e+3 km, circular (e = 0); same name as the scenario's orbit.altitude_km
   inclination_deg: 99.5         # not in Table 4-1; 99.5 deg for the sec. 4.5 / 5.3 studies
   raan_deg: 0.0                 # 0.00 rad
   phase_deg: 0.0                # argument of latitude at t = 0: 0.00 rad
@@ -72,7 +72,7 @@ physics:
   wire_bending: true            # rotational springs EJ/l0 (3-18)-(3-24)
 
 initial:
-  spin_rate_rad_s: 0.1          # SPIN ERRATUM: Table 4-1 prints 1.00e-2; 0.100 rad/s is required by
+  spin_rate_radps: 0.1          # SPIN ERRATUM: Table 4-1 prints 1.00e-2; 0.100 rad/s is required by
                                 # Table 4-2, the modal frequencies and m_bz = 488 A m^2
   base_attitude: orbit_plane    # body axes = orbit-plane axes (z_b = orbit normal), thesis Ch. 4 / 5.3;
                                 # "lvlh": z_b = nadir, x_b = orbit normal, rate + n_o C_hb x_h (5.2)

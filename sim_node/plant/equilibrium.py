@@ -33,7 +33,7 @@ class EquilibriumError(RuntimeError):
 @dataclass(frozen=True)
 class SpinningEquilibrium:
     positions_body: FloatArray  # (n_p, 3), hub box centre at origin
-    spin_rate_rad_s: float
+    spin_rate_radps: float
     iterations: int
     last_step_m: float  # max |delta r| of the final Newton step
     residual_n: float  # max |f| over free particles at the solution
@@ -80,7 +80,7 @@ def _axial_jacobian_2d(
 def solve_spinning_equilibrium(
     geometry: PlantGeometry,
     model: KernelModel,
-    spin_rate_rad_s: float,
+    spin_rate_radps: float,
     tolerance_m: float,
     max_iterations: int,
 ) -> SpinningEquilibrium:
@@ -92,7 +92,7 @@ def solve_spinning_equilibrium(
     dof = np.full(geometry.particle_count, -1, dtype=np.int64)
     dof[free] = np.arange(free.size)
     n_dof = 2 * free.size
-    omega2 = spin_rate_rad_s**2
+    omega2 = spin_rate_radps**2
 
     def residual(p: FloatArray) -> FloatArray:
         frc = np.zeros_like(p)
@@ -137,7 +137,7 @@ def solve_spinning_equilibrium(
     slack = int(np.count_nonzero(length - l0 <= -geometry.element_buckling_length_m))
     return SpinningEquilibrium(
         positions_body=pos,
-        spin_rate_rad_s=spin_rate_rad_s,
+        spin_rate_radps=spin_rate_radps,
         iterations=iterations,
         last_step_m=step,
         residual_n=float(np.abs(f).max()),

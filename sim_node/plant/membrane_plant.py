@@ -188,7 +188,7 @@ class MembranePlant:
         self.equilibrium: SpinningEquilibrium = solve_spinning_equilibrium(
             self.geometry,
             self._model,
-            init.spin_rate_rad_s,
+            init.spin_rate_radps,
             params.equilibrium.tolerance_m,
             params.equilibrium.max_iterations,
         )
@@ -260,7 +260,7 @@ class MembranePlant:
         rot = r_base @ r_tilt @ r_spin
         q = quat.from_matrix(rot)
         rot = quat.to_matrix(q)
-        omega_body = np.array([0.0, 0.0, init.spin_rate_rad_s]) + rate_offset_body
+        omega_body = np.array([0.0, 0.0, init.spin_rate_radps]) + rate_offset_body
         if init.base_attitude == "lvlh":
             # LVLH-consistent rate omega_s z_b + n_o C_hb x_h (3-44, corrected)
             omega_body += self.params.orbit.mean_motion_rad_s * (rot.T @ r_base[:, 0])
@@ -416,13 +416,13 @@ def create(params: dict[str, Any], orbit: dict[str, Any], initial: dict[str, Any
     top-level `orbit` and `initial` sections are authoritative for the orbit and initial state."""
     data = copy.deepcopy(params)
     data["orbit"] |= {
-        "altitude_m": 1e3 * float(orbit["altitude_km"]),
+        "altitude_km": float(orbit["altitude_km"]),
         "inclination_deg": float(orbit["inclination_deg"]),
         "raan_deg": float(orbit["raan_deg"]),
         "phase_deg": float(orbit["phase_deg"]),
     }
     data["initial"] |= {
-        "spin_rate_rad_s": float(initial["spin_rate_radps"]),
+        "spin_rate_radps": float(initial["spin_rate_radps"]),
         "tilt_deg": float(initial["tilt_deg"]),
         "base_attitude": str(initial.get("base_attitude", "orbit_plane")),
     }

@@ -63,7 +63,7 @@ class HubParams:
 
 @dataclass(frozen=True)
 class OrbitParams:
-    altitude_m: float
+    altitude_km: float  # the scenario's orbit.altitude_km
     inclination_deg: float
     raan_deg: float
     phase_deg: float  # argument of latitude at t = 0
@@ -77,7 +77,7 @@ class OrbitParams:
 
     @property
     def radius_m(self) -> float:
-        return self.earth_radius_m + self.altitude_m
+        return self.earth_radius_m + 1e3 * self.altitude_km
 
     @property
     def mean_motion_rad_s(self) -> float:
@@ -102,7 +102,7 @@ class PhysicsSwitches:
 
 @dataclass(frozen=True)
 class InitialStateParams:
-    spin_rate_rad_s: float
+    spin_rate_radps: float  # the scenario's initial.spin_rate_radps
     base_attitude: str  # "orbit_plane" | "lvlh"
     tilt_deg: float
     tilt_axis_base: tuple[float, float, float]  # axis in the base frame
@@ -167,7 +167,7 @@ _POSITIVE = (
     "wire.density_kg_m3",
     "hub.mass_kg",
     "hub.attach_half_width_m",
-    "orbit.altitude_m",
+    "orbit.altitude_km",
     "orbit.earth_radius_m",
     "orbit.gravitational_constant",
     "orbit.earth_mass_kg",

@@ -27,7 +27,7 @@ def plant() -> MembranePlant:
 
 def test_residual_and_prestrain(plant: MembranePlant) -> None:
     eq = plant.equilibrium
-    assert eq.spin_rate_rad_s == pytest.approx(0.1)
+    assert eq.spin_rate_radps == pytest.approx(0.1)
     assert eq.residual_n < 1e-9  # N; centripetal loads are ~1e-4 N
     assert eq.last_step_m < 1e-12
     assert eq.iterations < 20

@@ -12,7 +12,7 @@ from sim_node.plant.parameters import DEFAULT_PARAMS_PATH, ParameterError, load_
 
 def test_defaults_carry_the_errata_decisions() -> None:
     p = load_parameters()
-    assert p.initial.spin_rate_rad_s == pytest.approx(0.1)  # not Table 4-1's 1e-2
+    assert p.initial.spin_rate_radps == pytest.approx(0.1)  # not Table 4-1's 1e-2
     assert p.orbit.earth_radius_m == pytest.approx(6371e3)
     assert p.orbit.mu_m3_s2 == pytest.approx(3.982e14, rel=1e-4)  # G M from the table
     assert p.orbit.mean_motion_rad_s == pytest.approx(9.971e-4, rel=1e-3)

@@ -67,7 +67,7 @@ def test_earth_pointing_feed_forward() -> None:
     sum_mx2 = float((mass * pos[:, 0] ** 2).sum())
     i_s = plant.params.hub.inertia_diag_kg_m2[2] + float((mass * (pos[:, 0] ** 2 + pos[:, 1] ** 2)).sum())
     b0 = float(np.linalg.norm(plant.truth().magnetic_field_eci))
-    rate = orbit.mean_motion_rad_s * plant.params.initial.spin_rate_rad_s
+    rate = orbit.mean_motion_rad_s * plant.params.initial.spin_rate_radps
     mbz = rate * (i_s - 2.0 * sum_mx2) / b0  # (5-9): 488 A m^2
     current = 2.0 * rate * sum_mx2 / (b0 * float(geo.loop_area_m2.sum()))  # (5-10): 2.19 A (layout A)
     assert mbz == pytest.approx(488.0, abs=1.0)
