@@ -13,17 +13,17 @@ MODES = ("SAFE", "NOMINAL", "MANEUVER")
 TARGET_FRAMES = ("eci", "orbit", "lvlh", "ground_point")
 
 
-def _one_of(choices: tuple[str, ...], fold: Callable[[str], str]) -> Any:
+def _one_of(what: str, choices: tuple[str, ...], fold: Callable[[str], str]) -> Any:
     def check(v: str) -> str:
         if fold(v) not in choices:
-            raise ValueError(f"unknown '{v}' (one of {', '.join(choices)})")
+            raise ValueError(f"unknown {what} '{v}' ({', '.join(choices)})")
         return v
 
     return AfterValidator(check)
 
 
-Mode = Annotated[str, _one_of(MODES, str.upper)]
-Frame = Annotated[str, _one_of(TARGET_FRAMES, str.lower)]
+Mode = Annotated[str, _one_of("mode", MODES, str.upper)]
+Frame = Annotated[str, _one_of("frame", TARGET_FRAMES, str.lower)]
 
 
 class Target(Section):

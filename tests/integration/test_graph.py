@@ -109,7 +109,7 @@ def test_bad_timeline_is_refused(tmp_path: Path, ros_domain: int) -> None:
     scenario = tmp_path / "bad.yaml"
     scenario.write_text("name: bad\nground:\n  timeline:\n    - {t: 5, mode: HOVER}\n")
     rc, output, _ = sil_run(tmp_path / "never", ros_domain, scenario=scenario)
-    assert rc == 2 and "unknown mode 'HOVER'" in output
+    assert rc == 2 and "'ground.timeline[0].mode'" in output and "unknown mode 'HOVER'" in output
 
 
 def test_free_running_mode_is_paced(tmp_path: Path, ros_domain: int) -> None:
