@@ -193,15 +193,15 @@ def legacy_input(sensor: str, m: Any) -> tuple[Any, ...]:
 
 
 def test_messages_and_inputs_identical_to_the_conversions_replaced(measurements: list[Any]) -> None:
-    from rclpy.serialization import serialize_message
-
     for m in measurements:
         c = BY_SENSOR[m.sensor]
         new = message(c, m.time_ns, m.value)
         old = message_class(c.msgtype)()
         old.header.stamp.sec, old.header.stamp.nanosec = divmod(m.time_ns, 1_000_000_000)
         legacy_to_msg(m.sensor, old, m.value)
-        assert serialize_message(new) == serialize_message(old), m.sensor
+        # field by field (rclpy message equality): the serialised bytes also hold CDR padding, which
+        # Fast-CDR leaves uninitialised, so a byte comparison differs at random in the padding
+        assert new == old, m.sensor
         got, want = c.from_message(new), legacy_input(m.sensor, old)
         assert len(got) == len(want)
         for g, w in zip(got, want, strict=True):
