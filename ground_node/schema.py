@@ -7,10 +7,11 @@ from typing import Annotated, Any
 
 from pydantic import AfterValidator, Field, model_validator
 
+from membrane_sil.commands import MODE_NAMES, TARGET_BY_NAME
 from membrane_sil.schema import Section, Vector3, key
 
-MODES = ("SAFE", "NOMINAL", "MANEUVER")
-TARGET_FRAMES = ("eci", "orbit", "lvlh", "ground_point")
+MODES = tuple(MODE_NAMES.values())  # membrane_sil.commands: the one definition
+TARGET_FRAMES = tuple(n for n in TARGET_BY_NAME if n != "none")
 
 
 def _one_of(what: str, choices: tuple[str, ...], fold: Callable[[str], str]) -> Any:

@@ -11,17 +11,10 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from membrane_sil.schema import PpmVector3, Section, SmallAngles3, UnitVector3, Vector3, Vector4, key
+from sensors_node.models.errors import FAULT_KINDS
+from sensors_node.models.suite import SENSORS
 
-SENSOR_NAMES = (
-    "gyro",
-    "star_tracker",
-    "magnetometer",
-    "gps",
-    "membrane_camera",
-    "sun_sensor",
-    "mtq_telemetry",
-)
-FAULT_KINDS = ("off", "stuck", "bias_step", "spike", "noise_scale")
+SENSOR_NAMES = SENSORS  # the suite's own list and the error chain's fault kinds: one definition each
 
 
 class Sampling(Section):
