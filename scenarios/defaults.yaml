@@ -16,8 +16,12 @@ lockstep:
   real_time_factor: 1.0    # free mode: sim seconds per wall second
   max_speed: 0.0           # lockstep mode: cap on sim seconds per wall second (0 = as fast as possible)
   startup_timeout_s: 60.0  # wall time allowed for every node to come up and match its endpoints
-  cpu_affinity: auto       # auto: sim/sensors/acs on one reserved core, recorder + ground on the others
-                           # (sil/cpu_affinity.py; +8 % speed here) | off: the OS places them
+  cpu_affinity: auto       # auto: the lockstep chain on reserved cores, recorder + ground beside it
+                           # (sil/cpu_affinity.py) | off: the OS places them
+  actuation_delay_steps: 0 # 0: the command computed from step k's measurements acts over [t_k, t_k+1]
+                           # (serial chain) | 1: over [t_k+1, t_k+2], as a flight computer that
+                           # actuates at the start of the next cycle; the plant then integrates step
+                           # k+1 while sensors and ACS work on step k (docs/architecture.md "Speed")
 
 orbit:                     # circular Keplerian orbit (thesis Table 4-1)
   altitude_km: 1000.0

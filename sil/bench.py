@@ -50,6 +50,9 @@ def graph(argv: list[str] | None = None) -> int:
         "wall_ms_per_step_waiting_for_command": round(1e3 * s["sim_wall_waiting_for_command_s"] / steps, 3)
         if steps
         else None,
+        "wall_time_startup_s": s["wall_time_startup_s"],
+        "wall_time_teardown_s": s["wall_time_teardown_s"],
+        "actuation_delay_steps": scn.data["lockstep"]["actuation_delay_steps"],
         "exit_status": s["exit_status"],
         "processes": resources,
         "peak_rss_total_mb": round(rss_total, 1),
@@ -63,6 +66,10 @@ def graph(argv: list[str] | None = None) -> int:
         "(sensors + ACS + DDS), rest: sim_node publishing"
     )
     print(f"  lockstep misses    {figures['lockstep_misses']}")
+    print(
+        f"  start-up           {figures['wall_time_startup_s']:.1f} s, teardown (with the metrics) "
+        f"{figures['wall_time_teardown_s']:.1f} s; actuation delay {figures['actuation_delay_steps']} step(s)"
+    )
     for name, r in resources.items():
         print(f"  {name:<16} cpu {r['cpu_s']:8.2f} s   peak RSS {r['max_rss_mb']:7.1f} MB")
     print(f"  all processes      peak RSS sum {rss_total:.1f} MB (upper bound of the simultaneous total)")

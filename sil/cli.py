@@ -8,6 +8,9 @@ import sys
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
+    import time
+
+    launched = time.monotonic()
     from sil.scenario import ScenarioError, load_scenario
 
     try:
@@ -21,7 +24,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     try:
         result = run_scenario(
-            scn, args.out, domain_id=args.domain_id, progress=not args.quiet, report=not args.no_report
+            scn,
+            args.out,
+            domain_id=args.domain_id,
+            progress=not args.quiet,
+            report=not args.no_report,
+            launched_monotonic=launched,
         )
     except FileExistsError as e:
         print(f"sil run: {e}", file=sys.stderr)
@@ -31,6 +39,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         f"sil run: {s['exit_status']}: {s['sim_duration_s']:.1f} s simulated in {s['wall_time_s']:.1f} s "
         f"(RTF {s['real_time_factor']:.1f}x), lockstep misses {s['lockstep_misses']}, "
         f"final mode {s['final_mode']}"
+    )
+    print(
+        f"  wall:    start-up {s['wall_time_startup_s']:.1f} s, stepping {s['wall_time_s']:.1f} s, "
+        f"teardown {s['wall_time_teardown_s']:.1f} s"
+        + (f", report {s['wall_time_report_s']:.1f} s" if "wall_time_report_s" in s else "")
     )
     if s.get("exit_detail"):
         print(f"  why:     {s['exit_detail']}")

@@ -51,17 +51,26 @@ def reserve_chain_core(mode: str) -> Iterator[int | None]:
     yield None
 
 
-def node_cores(node: str, chain_core: int | None, all_cores: set[int]) -> set[int] | None:
+def node_cores(
+    node: str, chain_core: int | None, all_cores: set[int], pipelined: bool = False
+) -> set[int] | None:
     """The cores a node process may run on (None: unchanged). `sil` itself (the recorder) takes the
-    off-chain set too: `off_chain_cores`."""
+    off-chain set too: `off_chain_cores`.
+
+    Pipelined lockstep (`actuation_delay_steps: 1`): sim_node alone on the reserved core, integrating
+    step k+1 while sensors_node and acs_node work on step k on the other cores."""
     if chain_core is None:
         return None
-    return {chain_core} if node in CHAIN_NODES else off_chain_cores(chain_core, all_cores)
+    on_chain = node == "sim_node" if pipelined else node in CHAIN_NODES
+    return {chain_core} if on_chain else off_chain_cores(chain_core, all_cores)
 
 
-def chain_policy_batch(node: str, chain_core: int | None) -> bool:
-    """Whether `node` runs under SCHED_BATCH: the chain's processes when they share a reserved core."""
-    return chain_core is not None and node in CHAIN_NODES
+def chain_policy_batch(node: str, chain_core: int | None, pipelined: bool = False) -> bool:
+    """Whether `node` runs under SCHED_BATCH: the chain's processes when they share a core (serial:
+    all three on the reserved core; pipelined: sensors_node and acs_node on the other)."""
+    if chain_core is None:
+        return False
+    return node in (("sensors_node", "acs_node") if pipelined else CHAIN_NODES)
 
 
 def off_chain_cores(chain_core: int, all_cores: set[int]) -> set[int]:

@@ -8,6 +8,7 @@ time (sim time), so the bag content does not depend on delivery timing.
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -41,6 +42,7 @@ class Recorder:
         self.sim_final = threading.Event()
         self.received = {t.name: 0 for t in TOPICS}
         self._truth_seen = 0
+        self.first_state_monotonic: float | None = None  # wall clock (time.monotonic) of the first state
         self.error: str = ""
         for topic in TOPICS:
             self.node.create_subscription(
@@ -72,6 +74,8 @@ class Recorder:
         with self.lock:
             self.received[name] += 1
             if name == "/truth/state":
+                if not self._truth_seen:
+                    self.first_state_monotonic = time.monotonic()
                 self._truth_seen += 1
                 if (self._truth_seen - 1) % self.truth_decimation:
                     return

@@ -132,7 +132,10 @@ def run_scenario(
     progress: bool = True,
     stream: TextIO = sys.stderr,
     report: bool = True,
+    launched_monotonic: float | None = None,
 ) -> RunResult:
+    """`launched_monotonic`: when the user's command started (time.monotonic), so that the summary's
+    start-up time includes loading the scenario; default: now."""
     ensure_localhost_discovery()
     out = Path(out_dir).resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -159,7 +162,9 @@ def run_scenario(
 
     old_handlers = {s: signal.signal(s, _on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     wall0 = time.monotonic()
+    launched = wall0 if launched_monotonic is None else launched_monotonic
     placement = str(scn.data["lockstep"]["cpu_affinity"])
+    pipelined = int(scn.data["lockstep"]["actuation_delay_steps"]) > 0
     all_cores = set(os.sched_getaffinity(0))
     with allocated_domain(domain_id) as did, reserve_chain_core(placement) as chain_core:
         if chain_core is not None:  # the recorder (this process's threads, created below) off the chain
@@ -193,7 +198,8 @@ def run_scenario(
                     stdin=subprocess.DEVNULL,
                     start_new_session=True,  # a terminal's Ctrl-C reaches sil only; sil stops the nodes
                     preexec_fn=child_setup(
-                        node_cores(node, chain_core, all_cores), chain_policy_batch(node, chain_core)
+                        node_cores(node, chain_core, all_cores, pipelined),
+                        chain_policy_batch(node, chain_core, pipelined),
                     ),
                 )
             status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0)
@@ -232,7 +238,7 @@ def run_scenario(
         "period_s": scn.data["lockstep"]["period_s"],
         "sim_duration_s": float(diag.get("sim_time_s", 0.0)),
         "wall_time_s": float(diag.get("wall_time_s", 0.0)),
-        "wall_time_total_s": round(time.monotonic() - wall0, 3),
+        "wall_time_total_s": 0.0,  # set below, once the metrics are in
         "real_time_factor": float(diag.get("real_time_factor", 0.0)),
         "lockstep_misses": int(diag.get("lockstep_misses", 0)),
         "sim_wall_plant_s": float(diag.get("wall_plant_s", 0.0)),
@@ -252,16 +258,33 @@ def run_scenario(
         "recorder_error": recorder.error,
     }
     summary |= _truth_metrics(scn, bag_path)
+    summary |= _wall_split(launched, recorder.first_state_monotonic, summary["wall_time_s"])
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     if report:
+        t_report = time.monotonic()
         try:
             from sil.report import make_report
 
             summary["report"] = str(make_report(out))
         except Exception as e:  # a failed plot must not lose the run's results
             summary["report_error"] = f"{type(e).__name__}: {e}"
+        summary["wall_time_report_s"] = round(time.monotonic() - t_report, 3)
         (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return RunResult(code, summary, out, codes)
+
+
+def _wall_split(launched: float, first_state: float | None, stepping_s: float) -> dict[str, float]:
+    """Where the wall time of a run went: start-up (command start to the first state: scenario, node
+    processes, plant and flight-software construction, discovery), stepping (sim_node's own
+    wall_time_s), teardown (last step to the metrics written: final acks, stopping the nodes, closing
+    the bag, the metrics). The report comes after, in wall_time_report_s."""
+    now = time.monotonic()
+    startup = (first_state - launched) if first_state is not None else now - launched
+    return {
+        "wall_time_total_s": round(now - launched, 3),
+        "wall_time_startup_s": round(startup, 3),
+        "wall_time_teardown_s": round(max(0.0, now - launched - startup - stepping_s), 3),
+    }
 
 
 def _truth_metrics(scn: Scenario, bag: Path) -> dict[str, Any]:

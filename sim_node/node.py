@@ -1,8 +1,10 @@
 """sim_node: thin rclpy adapter around the plant and the lockstep stepper.
 
 It is the graph's only clock. Per control step k it publishes /clock = t_k and
-/truth/state(k), waits (lockstep mode) for /acs/actuator_cmd stamped k, and integrates to
-k+1. A command that does not arrive within `lockstep.timeout_s` is a counted, logged miss
+/truth/state(k), waits (lockstep mode) for /acs/actuator_cmd stamped k - d, and integrates to
+k+1 (d = `lockstep.actuation_delay_steps`: 0, the serial chain; 1, pipelined: the plant integrates
+[t_k, t_k+1] with the command of step k-1 while sensors and ACS work on step k; the first d steps
+hold zero actuation). A command that does not arrive within `lockstep.timeout_s` is a counted, logged miss
 (the last command is held). In free mode it paces t_k against the wall clock at
 `lockstep.real_time_factor` and applies the newest command it has.
 """
@@ -53,6 +55,7 @@ class SimNode:
         self.timeout_s = float(lock["timeout_s"])
         self.rtf = float(lock["real_time_factor"])
         self.max_speed = float(lock["max_speed"])
+        self.delay_steps = int(lock.get("actuation_delay_steps", 0))
         self.startup_timeout_s = float(lock["startup_timeout_s"])
         self.period_ns = simtime.period_ns(float(lock["period_s"]))
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
@@ -87,7 +90,7 @@ class SimNode:
         self.wall_waiting_s = 0.0  # ... and waiting for the ACS command of the step (sensors + ACS + DDS)
 
     def _on_command(self, msg: Any) -> None:
-        if msg.step >= self.stepper.step:
+        if msg.step >= self.stepper.step - self.delay_steps:
             self.pending[int(msg.step)] = msg
         else:
             self.log.warning(
@@ -219,7 +222,7 @@ class SimNode:
 
     # -- the loop -------------------------------------------------------------------------
     def _wait_command(self) -> Any:
-        k = self.stepper.step
+        k = self.stepper.step - self.delay_steps  # the command that acts over [t_step, t_step+1]
         got = rosnode.wait_until(
             self.executor, self.stop, lambda: k in self.pending, self.timeout_s, poll_s=0.5
         )
@@ -245,7 +248,7 @@ class SimNode:
             return EXIT_STARTUP
         self.log.info(
             f"graph ready ({', '.join(sorted(self.ready))}); {self.stepper.step_count} steps of "
-            f"{self.period_ns * 1e-9:g} s, mode {self.mode}"
+            f"{self.period_ns * 1e-9:g} s, mode {self.mode}, actuation delay {self.delay_steps} step(s)"
         )
         self.publish_reference()
         self.wall_start = time.monotonic()
@@ -261,7 +264,9 @@ class SimNode:
                 if self.stepper.finished:
                     self.exit_status = "completed"
                     break
-                if self.mode == "lockstep":
+                if self.mode == "lockstep" and self.stepper.step < self.delay_steps:
+                    cmd = None  # pipelined start: nothing computed yet, the initial (zero) actuation holds
+                elif self.mode == "lockstep":
                     t_wait = time.monotonic()
                     cmd = self._wait_command()
                     self.wall_waiting_s += time.monotonic() - t_wait

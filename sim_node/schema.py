@@ -33,7 +33,12 @@ class Lockstep(Section):
     max_speed: float = key("lockstep mode: cap on sim seconds per wall second (0 = unlimited)", "", ge=0)
     startup_timeout_s: float = key("wall time for every node to come up and match its endpoints", "s", gt=0)
     cpu_affinity: Literal["auto", "off"] = key(
-        "auto: sim/sensors/acs on one reserved core; off: the OS places them", ""
+        "auto: the lockstep chain on reserved cores (sil/cpu_affinity.py); off: the OS places them", ""
+    )
+    actuation_delay_steps: Literal[0, 1] = key(
+        "0: step k's command acts over [t_k, t_k+1] (serial chain); 1: over [t_k+1, t_k+2], the plant "
+        "integrates the next step while sensors and ACS compute (pipelined, docs/architecture.md)",
+        "steps",
     )
 
 

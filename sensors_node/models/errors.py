@@ -30,7 +30,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.signal import lfilter
 
 FloatArray = NDArray[np.float64]
 
@@ -162,6 +161,8 @@ class FlickerBank:
         phi = np.exp(-dt[:, None] / self.taus[None, :])  # (n, M)
         drive = self.sigma * np.sqrt(1.0 - phi * phi)[:, :, None] * z  # (n, M, 3)
         if n > 1 and np.all(dt == dt[0]):
+            from scipy.signal import lfilter  # batch draws only: the nodes' step-by-step path needs no scipy
+
             x = np.empty_like(drive)
             for i in range(len(self.taus)):
                 zi = phi[0, i] * self.state[i][None, :]
