@@ -15,8 +15,10 @@ from typing import Any
 
 import yaml
 
+_SafeLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser: ~10x faster, same values
 
-class Loader(yaml.SafeLoader):
+
+class Loader(_SafeLoader):  # type: ignore[misc, valid-type]
     """SafeLoader that also reads 1e-3 and 5E+2 as floats (YAML 1.2, as ROS 2 does)."""
 
 

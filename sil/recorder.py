@@ -37,7 +37,8 @@ class Recorder:
         self.executor.add_node(self.node)
         self.lock = threading.Lock()
         self.clock_ns = 0
-        self.status: Any = None
+        self._status_raw: bytes | None = None  # the newest /acs/status, deserialised when asked for
+        self._status: tuple[bytes, Any] | None = None
         self.sim_diagnostics: dict[str, str] = {}
         self.sim_final = threading.Event()
         self.received = {t.name: 0 for t in TOPICS}
@@ -86,7 +87,7 @@ class Recorder:
 
                 self.clock_ns = header_stamp_ns(raw)
             elif name == "/acs/status":
-                self.status = self._deserialize(raw, self._status_cls)
+                self._status_raw = raw
             elif name == "/sim/diagnostics":
                 msg = self._deserialize(raw, self._diag_cls)
                 for st in msg.status:
@@ -94,6 +95,18 @@ class Recorder:
                         self.sim_diagnostics = {kv.key: kv.value for kv in st.values}
                 if self.sim_diagnostics.get("final") == "true":
                     self.sim_final.set()
+
+    @property
+    def status(self) -> Any:
+        """The newest /acs/status (None before the first): deserialised here, when the progress line or
+        the summary asks, not for every message on the recorder's thread."""
+        with self.lock:
+            raw = self._status_raw
+        if raw is None:
+            return None
+        if self._status is None or self._status[0] is not raw:
+            self._status = (raw, self._deserialize(raw, self._status_cls))
+        return self._status[1]
 
     def acs_output_complete(self, command_per_state: bool) -> bool:
         """The ACS's answers to the last states are in: (if `command_per_state`) one /acs/actuator_cmd

@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 import pytest
-from scipy.stats import chi2
 
 from tests.acs_estimation.harness import nees, run
 
@@ -22,6 +21,8 @@ WIN = (150.0, 450.0)
 
 
 def bounds(n: int, dof: int) -> tuple[float, float]:
+    from scipy.stats import chi2  # here, not at collection: scipy.stats takes seconds to import
+
     return chi2.ppf(0.025, n * dof) / n, chi2.ppf(0.975, n * dof) / n
 
 

@@ -85,16 +85,51 @@ def test_lockstep_run_keeps_every_step(tmp_path: Path, ros_domain: int) -> None:
 
 
 def test_same_seed_same_truth_at_two_speeds(tmp_path: Path, ros_domain: int) -> None:
+    """Same seed and options => bit-identical truth, whatever the pace, for both lockstep options."""
     runs = []
-    for name, sets in (("a", ()), ("b", ("lockstep.max_speed=2",)), ("c", ("seed=2",))):
+    delay1 = "lockstep.actuation_delay_steps=1"
+    cases = (
+        ("a", ()),
+        ("b", ("lockstep.max_speed=2",)),
+        ("c", ("seed=2",)),
+        ("d", (delay1,)),
+        ("e", (delay1, "lockstep.max_speed=2")),
+    )
+    for name, sets in cases:
         rc, output, s = sil_run(tmp_path / name, ros_domain, "duration_s=15", *sets)
         assert rc == 0, output
+        assert s["lockstep_misses"] == 0
         runs.append([truth_tuple(m) for _, m in messages(Path(s["bag"]), "/truth/state")])
-        if name == "b":
+        if name in ("b", "e"):
             assert s["real_time_factor"] <= 2.1  # the speed limit was in force
-    assert len(runs[0]) == 151
+    assert len(runs[0]) == len(runs[3]) == 151
     assert runs[0] == runs[1]  # same seed, different pace: bit-identical truth
     assert runs[0] != runs[2]  # a different seed changes the sensor noise, hence the closed loop
+    assert runs[3] == runs[4]  # pipelined: the same at any pace
+    assert runs[0] != runs[3]  # the one-step actuation delay changes the closed loop
+
+
+def test_pipelined_lockstep_applies_each_command_one_step_later(tmp_path: Path, ros_domain: int) -> None:
+    """actuation_delay_steps = 1: the command computed from state k acts over [t_k+1, t_k+2]."""
+    rc, output, s = sil_run(
+        tmp_path / "run",
+        ros_domain,
+        "duration_s=80",
+        "plant_model=standin",
+        "lockstep.actuation_delay_steps=1",
+    )
+    assert rc == 0, output
+    assert s["exit_status"] == "completed" and s["lockstep_misses"] == 0
+    assert s["final_mode"] == "MANEUVER"
+    bag = Path(s["bag"])
+    truth = [m for _, m in messages(bag, "/truth/state")]
+    commands = [m for _, m in messages(bag, "/acs/actuator_cmd")]
+    assert [m.step for m in truth] == [m.step for m in commands] == list(range(801))
+    applied = [(m.mtq_dipole_applied.x, m.mtq_dipole_applied.y, m.mtq_dipole_applied.z) for m in truth]
+    sent = [(m.mtq_dipole.x, m.mtq_dipole.y, m.mtq_dipole.z) for m in commands]
+    assert applied[1] == (0.0, 0.0, 0.0)  # nothing computed before the first state: no actuation
+    assert applied[2:] == sent[:-2]  # state k+2 was integrated with exactly the command stamped k
+    assert any(a != (0.0, 0.0, 0.0) for a in applied[700:])  # the maneuver did command the MTQ
 
 
 def test_bad_key_is_refused_before_anything_starts(tmp_path: Path, ros_domain: int) -> None:

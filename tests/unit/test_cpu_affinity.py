@@ -30,6 +30,15 @@ def test_chain_nodes_share_one_core_and_the_rest_take_the_others() -> None:
     assert node_cores("ground_node", None, cores) is None
 
 
+def test_pipelined_chain_puts_the_plant_alone_on_the_reserved_core() -> None:
+    cores = {0, 1}
+    assert node_cores("sim_node", 1, cores, pipelined=True) == {1}
+    assert node_cores("sensors_node", 1, cores, pipelined=True) == {0}
+    assert node_cores("acs_node", 1, cores, pipelined=True) == {0}
+    assert cpu_affinity.chain_policy_batch("acs_node", 1, pipelined=True)
+    assert not cpu_affinity.chain_policy_batch("sim_node", 1, pipelined=True)  # alone on its core
+
+
 def test_chain_nodes_run_batch_only_when_they_share_a_reserved_core() -> None:
     assert cpu_affinity.chain_policy_batch("sim_node", 1)
     assert cpu_affinity.chain_policy_batch("acs_node", 0)
