@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from membrane_sil import quaternion as Q
-from sil.bag import read_messages
+from sil.bag import FastReadUnsupportedError, TopicColumns, read_columns, read_messages
 
 FloatArray = NDArray[np.float64]
 
@@ -52,8 +52,90 @@ class RunData:
     estimate_valid: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool))
 
 
+_TOPICS = ("/truth/state", "/truth/membrane_reference", "/acs/status", "/acs/attitude_estimate")
+
+
 def load_run(bag: str | Path) -> RunData:
-    topics = ["/truth/state", "/truth/membrane_reference", "/acs/status", "/acs/attitude_estimate"]
+    """The run's truth, status and estimates from its bag.
+
+    Columnar (sil.bag.read_columns: numpy on the raw CDR, only the fields used here, only the corner
+    particles of the membrane); the same values bit for bit as `load_run_deserialising`, which it falls
+    back to for a bag the columnar reader does not handle.
+    """
+    try:
+        return _load_columns(bag)
+    except FastReadUnsupportedError:
+        return load_run_deserialising(bag)
+
+
+def _stamps(c: TopicColumns) -> FloatArray:
+    # as _t: int sec + int nanosec * 1e-9, in doubles
+    sec = c.scalar("header.stamp.sec").astype(np.float64)
+    return sec + c.scalar("header.stamp.nanosec").astype(np.float64) * 1e-9
+
+
+def _vectors(c: TopicColumns, path: str, axes: str = "xyz") -> FloatArray:
+    return np.column_stack([c.scalar(f"{path}.{a}") for a in axes]) if len(c) else np.zeros((0, len(axes)))
+
+
+def _load_columns(bag: str | Path) -> RunData:
+    cols = read_columns(bag, list(_TOPICS))
+    truth, ref_c = cols["/truth/state"], cols["/truth/membrane_reference"]
+    status, estimates = cols["/acs/status"], cols["/acs/attitude_estimate"]
+    if not len(truth):
+        raise ValueError(f"{bag}: no /truth/state messages")
+    if not len(ref_c):
+        raise ValueError(f"{bag}: no /truth/membrane_reference message")
+    last = len(ref_c) - 1  # read_messages keeps the last one
+    corners = np.asarray(ref_c.row("corner_indices", last), dtype=int)
+    ref = np.asarray(ref_c.row("reference_positions_body", last)).reshape(-1, 3)
+    counts = truth.counts("membrane_positions_body")
+    if np.any(counts % 3) or np.any(counts // 3 <= corners.max(initial=-1)) or corners.min(initial=0) < 0:
+        raise FastReadUnsupportedError("membrane positions that do not hold every corner (error path)")
+    flat = (3 * corners[:, None] + np.arange(3)).ravel()
+    data = RunData(
+        truth_t=_stamps(truth),
+        hub_attitude_eci=_vectors(truth, "hub_attitude_eci", "xyzw"),
+        hub_rate_body=_vectors(truth, "hub_angular_velocity_body"),
+        position_eci=_vectors(truth, "position_eci"),
+        velocity_eci=_vectors(truth, "velocity_eci"),
+        spin_axis_eci=_vectors(truth, "spin_axis_eci"),
+        corner_positions_body=truth.take("membrane_positions_body", flat).reshape(
+            len(truth), len(corners), 3
+        ),
+        mtq_applied=_vectors(truth, "mtq_dipole_applied"),
+        currents_applied=_equal_length_array(truth, "loop_currents_applied").astype(float),
+        reference_corners_body=ref[corners],
+        membrane_size_m=float(ref_c.scalar("membrane_size_m")[last]),
+    )
+    if len(status):
+        data.status_t = _stamps(status)
+        data.mode = status.scalar("mode").astype(np.int64)
+        data.target_eci = _vectors(status, "target_spin_axis_eci")
+        data.estimated_error_deg = status.scalar("pointing_error_estimated_deg").astype(np.float64)
+        events = status.scalar("fdir_events").astype(np.int64)
+        changed = np.nonzero(events != np.concatenate(([0], events[:-1])))[0]
+        data.fdir_t = list(
+            zip(data.status_t[changed].tolist(), status.strings("last_fdir_event", changed), strict=True)
+        )
+    if len(estimates):
+        data.estimate_t = _stamps(estimates)
+        data.estimate_q = _vectors(estimates, "orientation", "xyzw")
+        data.estimate_cov = _equal_length_array(estimates, "covariance").astype(float).reshape(-1, 6, 6)
+        data.estimate_valid = estimates.scalar("valid") != 0
+    return data
+
+
+def _equal_length_array(c: TopicColumns, path: str) -> NDArray[Any]:
+    try:
+        return c.array(path)
+    except ValueError:  # ragged: np.array of the deserialised rows fails too; let that path say so
+        raise FastReadUnsupportedError(f"{c.topic}: {path} of different lengths") from None
+
+
+def load_run_deserialising(bag: str | Path) -> RunData:
+    """`load_run` through read_messages (every message deserialised): the reference, and the fallback."""
+    topics = list(_TOPICS)
     truth: list[Any] = []
     status: list[Any] = []
     estimates: list[Any] = []

@@ -7,11 +7,12 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
 
-from rosbags.rosbag2 import Reader, StoragePlugin, Writer
-from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+import numpy as np
+from numpy.typing import NDArray
 
 from membrane_sil.topics import TOPICS, Topic
 
@@ -22,6 +23,8 @@ BAG_VERSION: Literal[9] = 9  # rosbag2 metadata version (Jazzy reads 8 and 9)
 
 def make_typestore() -> Any:
     """ROS 2 Jazzy types plus every membrane_sil_interfaces message, from the .msg sources."""
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore  # (slow import: here, not above)
+
     ts = get_typestore(Stores.ROS2_JAZZY)
     types: dict[str, Any] = {}
     for f in sorted(MSG_DIR.glob("*.msg")):
@@ -43,6 +46,8 @@ class BagWriter:
     """One MCAP bag holding every topic of the graph; message time = header stamp (sim time)."""
 
     def __init__(self, path: str | Path, topics: tuple[Topic, ...] = TOPICS) -> None:
+        from rosbags.rosbag2 import StoragePlugin, Writer
+
         self.path = Path(path)
         self.typestore = make_typestore()
         self.writer = Writer(self.path, version=BAG_VERSION, storage_plugin=StoragePlugin.MCAP)
@@ -73,6 +78,8 @@ class BagError(ValueError):
 
 def read_messages(path: str | Path, topics: list[str] | None = None) -> Iterator[tuple[str, int, Any]]:
     """(topic, stamp_ns, deserialised message) in stamp order; BagError on a bad bag."""
+    from rosbags.rosbag2 import Reader
+
     ts = make_typestore()
     p = Path(path)
     if not (p / "metadata.yaml").is_file() and not p.is_file():
@@ -92,6 +99,8 @@ def read_messages(path: str | Path, topics: list[str] | None = None) -> Iterator
 
 
 def topic_counts(path: str | Path) -> dict[str, int]:
+    from rosbags.rosbag2 import Reader
+
     with Reader(path) as reader:
         return {c.topic: c.msgcount for c in reader.connections}
 
@@ -102,3 +111,373 @@ def custom_data(path: str | Path) -> dict[str, str]:
 
     meta = yaml.safe_load((Path(path) / "metadata.yaml").read_text())
     return dict(meta["rosbag2_bagfile_information"].get("custom_data") or {})
+
+
+# ---------------------------------------------------------------------------------------------
+# Fast columnar reading (post-run analysis): numpy straight on the raw CDR of an indexed MCAP file.
+#
+# `read_messages` deserialises every message in Python (tens of microseconds each, and the truth
+# message carries hundreds of doubles); the run analysis needs a few fields of three topics. Here the
+# MCAP summary (chunk indexes, message indexes) gives every message's place in the file, and the CDR
+# layout is walked field by field for all messages of a topic at once (one numpy operation per field),
+# from the message definition stored in the bag's schema record. Only the fields asked for are copied
+# out, bit for bit. Anything this reader does not handle (a bag without summary, compressed chunks,
+# big-endian or XCDR2 payloads, wstring) raises FastReadUnsupportedError: the caller then uses
+# read_messages.
+
+_MCAP_MAGIC = b"\x89MCAP0\r\n"
+_PRIMITIVES: dict[str, str] = {
+    "bool": "u1",
+    "byte": "u1",
+    "char": "u1",
+    "uint8": "u1",
+    "int8": "i1",
+    "uint16": "<u2",
+    "int16": "<i2",
+    "uint32": "<u4",
+    "int32": "<i4",
+    "uint64": "<u8",
+    "int64": "<i8",
+    "float32": "<f4",
+    "float64": "<f8",
+}
+
+
+class FastReadUnsupportedError(Exception):
+    """The bag or a message type is outside what `read_columns` handles (use read_messages)."""
+
+
+@dataclass(frozen=True)
+class _MsgField:
+    name: str
+    base: str  # a primitive, "string", or a message type "pkg/msg/Name"
+    kind: str  # "one" | "array" (fixed length) | "seq" (unbounded or bounded sequence)
+    length: int = 0  # fixed array length
+
+
+def _parse_schema(name: str, text: str) -> dict[str, list[_MsgField]]:
+    """Message definitions of a ros2msg schema record (the type and its dependencies, concatenated)."""
+    sections = text.split("\n" + "=" * 80 + "\n")
+    out: dict[str, list[_MsgField]] = {}
+    for k, sec in enumerate(sections):
+        lines = sec.split("\n")
+        if k == 0:
+            tname = name
+        else:
+            if not lines[0].startswith("MSG: "):
+                raise FastReadUnsupportedError(f"schema of {name}: unexpected section {lines[0]!r}")
+            tname = _full_name(lines[0][5:].strip(), name)
+            lines = lines[1:]
+        fields: list[_MsgField] = []
+        for line in lines:
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            parts = line.split()
+            if len(parts) < 2:
+                raise FastReadUnsupportedError(f"schema of {tname}: cannot parse {line!r}")
+            typ, fname = parts[0], parts[1]
+            if "=" in fname or (len(parts) > 2 and parts[2].startswith("=")) or "=" in typ:
+                continue  # a constant
+            kind, length = "one", 0
+            if typ.endswith("]"):
+                typ, bracket = typ[:-1].split("[", 1)
+                if bracket == "" or bracket.startswith("<="):
+                    kind = "seq"
+                else:
+                    kind, length = "array", int(bracket)
+            if typ.startswith("string<=") or typ == "string":
+                typ = "string"
+            elif typ not in _PRIMITIVES:
+                if typ in ("wstring",) or typ.startswith("wstring"):
+                    raise FastReadUnsupportedError(f"schema of {tname}: wstring")
+                typ = _full_name(typ, tname)
+            fields.append(_MsgField(fname, typ, kind, length))
+        if not fields:
+            raise FastReadUnsupportedError(f"schema of {tname}: empty message")
+        out[tname] = fields
+    return out
+
+
+def _full_name(typ: str, context: str) -> str:
+    parts = typ.split("/")
+    if len(parts) == 3:
+        return typ
+    if len(parts) == 2:
+        return f"{parts[0]}/msg/{parts[1]}"
+    if typ == "Header":
+        return "std_msgs/msg/Header"
+    return f"{context.split('/')[0]}/msg/{typ}"
+
+
+class TopicColumns:
+    """Every message of one topic, in the order `read_messages` yields them; fields by dotted path.
+
+    `scalar("header.stamp.sec")` -> (N,), `array("covariance")` -> (N, 36) (a fixed array or a
+    sequence of one length in every message), `take("membrane_positions_body", idx)` -> (N, len(idx)),
+    `strings("last_fdir_event", rows)` -> the strings of those messages.
+    """
+
+    def __init__(
+        self,
+        topic: str,
+        buf: NDArray[np.uint8],
+        stamps_ns: NDArray[np.int64],
+        locs: dict[str, tuple[str, NDArray[np.int64], NDArray[np.int64] | None]],
+    ) -> None:
+        self.topic = topic
+        self.stamps_ns = stamps_ns
+        self._buf = buf
+        self._locs = locs  # path -> (numpy dtype or "string", absolute position, element count)
+
+    def __len__(self) -> int:
+        return len(self.stamps_ns)
+
+    def _loc(self, path: str) -> tuple[str, NDArray[np.int64], NDArray[np.int64] | None]:
+        try:
+            return self._locs[path]
+        except KeyError:
+            raise KeyError(f"{self.topic}: no field {path!r}") from None
+
+    def scalar(self, path: str) -> NDArray[Any]:
+        dtype, pos, count = self._loc(path)
+        if count is not None:
+            raise KeyError(f"{self.topic}: {path!r} is not a single value")
+        return _gather(self._buf, pos, np.dtype(dtype), 1)[:, 0]
+
+    def counts(self, path: str) -> NDArray[np.int64]:
+        count = self._loc(path)[2]
+        if count is None:
+            raise KeyError(f"{self.topic}: {path!r} is a single value")
+        return count
+
+    def array(self, path: str) -> NDArray[Any]:
+        dtype, pos, count = self._loc(path)
+        if count is None or dtype == "string":
+            raise KeyError(f"{self.topic}: {path!r} is not an array of numbers")
+        n = int(count[0]) if len(count) else 0
+        if len(count) and np.any(count != n):
+            raise ValueError(f"{self.topic}: {path!r} has different lengths in different messages")
+        return _gather(self._buf, pos, np.dtype(dtype), n)
+
+    def take(self, path: str, index: NDArray[np.int64]) -> NDArray[Any]:
+        """Elements `index` of a numeric array field, (N, len(index)); IndexError if one is short."""
+        dtype, pos, count = self._loc(path)
+        if count is None or dtype == "string":
+            raise KeyError(f"{self.topic}: {path!r} is not an array of numbers")
+        index = np.asarray(index, dtype=np.int64)
+        if len(pos) and len(index) and (index.min() < 0 or np.any(index.max() >= count)):
+            raise IndexError(f"{self.topic}: index out of range for {path!r}")
+        dt = np.dtype(dtype)
+        start = pos[:, None] + index[None, :] * dt.itemsize  # (N, K)
+        idx = start[..., None] + np.arange(dt.itemsize)
+        return self._buf[idx].reshape(len(pos), -1).view(dt).reshape(len(pos), len(index))
+
+    def row(self, path: str, r: int) -> NDArray[Any]:
+        """The numeric array field `path` of message `r` (any length)."""
+        dtype, pos, count = self._loc(path)
+        if count is None or dtype == "string":
+            raise KeyError(f"{self.topic}: {path!r} is not an array of numbers")
+        return _gather(self._buf, pos[r : r + 1], np.dtype(dtype), int(count[r]))[0]
+
+    def strings(self, path: str, rows: NDArray[np.int64] | None = None) -> list[str]:
+        dtype, pos, count = self._loc(path)
+        if dtype != "string" or count is None:
+            raise KeyError(f"{self.topic}: {path!r} is not a string")
+        sel = range(len(pos)) if rows is None else [int(r) for r in rows]
+        out = []
+        for r in sel:
+            n = int(count[r])
+            raw = self._buf[pos[r] : pos[r] + max(0, n - 1)].tobytes()  # without the terminating NUL
+            out.append(raw.decode())
+        return out
+
+
+def _gather(buf: NDArray[np.uint8], pos: NDArray[np.int64], dtype: np.dtype[Any], n: int) -> NDArray[Any]:
+    """(N, n) values of `dtype` starting at byte positions `pos` of `buf` (unaligned, copied)."""
+    size = dtype.itemsize * n
+    if size == 0:
+        return np.zeros((len(pos), n), dtype=dtype)
+    rows = buf[pos[:, None] + np.arange(size)]
+    return np.ascontiguousarray(rows).view(dtype).reshape(len(pos), n)
+
+
+class _Walker:
+    """Walks the CDR layout of one message type over N messages at once (positions per message)."""
+
+    def __init__(
+        self,
+        defs: dict[str, list[_MsgField]],
+        buf: NDArray[np.uint8],
+        origin: NDArray[np.int64],
+        size: NDArray[np.int64],
+    ) -> None:
+        self.defs = defs
+        self.buf = buf
+        self.origin = origin  # absolute position of the CDR data (after the 4-byte encapsulation)
+        self.size = size  # bytes of CDR data per message
+        self.locs: dict[str, tuple[str, NDArray[np.int64], NDArray[np.int64] | None]] = {}
+
+    def _check(self, rel: NDArray[np.int64]) -> None:
+        if len(rel) and np.any(rel > self.size):
+            raise BagError("message shorter than its type's layout (truncated or foreign data)")
+
+    def _u32(self, rel: NDArray[np.int64]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+        rel = (rel + 3) & -4
+        self._check(rel + 4)
+        value = _gather(self.buf, self.origin + rel, np.dtype("<u4"), 1)[:, 0].astype(np.int64)
+        return rel + 4, value
+
+    def walk(self, tname: str, rel: NDArray[np.int64], prefix: str = "") -> NDArray[np.int64]:
+        try:
+            fields = self.defs[tname]
+        except KeyError:
+            raise FastReadUnsupportedError(f"no definition of {tname} in the schema") from None
+        for f in fields:
+            path = prefix + f.name
+            if f.base == "string":
+                if f.kind != "one":
+                    raise FastReadUnsupportedError(f"{path}: arrays of strings")
+                rel, n = self._u32(rel)
+                self.locs[path] = ("string", self.origin + rel, n)
+                rel = rel + n
+                self._check(rel)
+            elif f.base in _PRIMITIVES:
+                dt = np.dtype(_PRIMITIVES[f.base])
+                a = dt.itemsize
+                if f.kind == "one":
+                    rel = (rel + a - 1) & -a
+                    self.locs[path] = (dt.str, self.origin + rel, None)
+                    rel = rel + a
+                elif f.kind == "array":
+                    rel = (rel + a - 1) & -a
+                    self.locs[path] = (dt.str, self.origin + rel, np.full(len(rel), f.length, dtype=np.int64))
+                    rel = rel + a * f.length
+                else:
+                    rel, n = self._u32(rel)
+                    rel = np.where(n > 0, (rel + a - 1) & -a, rel)  # rosbags/Fast-CDR: aligned if not empty
+                    self.locs[path] = (dt.str, self.origin + rel, n)
+                    rel = rel + a * n
+                self._check(rel)
+            else:
+                if f.kind == "one":
+                    rel = self.walk(f.base, rel, path + ".")
+                elif f.kind == "array" and f.length == 1:
+                    rel = self.walk(f.base, rel, path + "[0].")
+                else:
+                    raise FastReadUnsupportedError(f"{path}: arrays of messages")
+        return rel
+
+
+def read_columns(path: str | Path, topics: list[str]) -> dict[str, TopicColumns]:
+    """Columnar read of `topics` (each present in the result, possibly with no messages).
+
+    BagError on a bad bag as read_messages; FastReadUnsupportedError if the file needs read_messages.
+    """
+    p = Path(path)
+    if not (p / "metadata.yaml").is_file():
+        raise BagError(f"no rosbag2 bag at {p} (no metadata.yaml)")
+    files = sorted(p.glob("*.mcap"))
+    if len(files) != 1:
+        raise FastReadUnsupportedError(f"{p}: {len(files)} MCAP files")
+    buf: NDArray[np.uint8] = np.memmap(files[0], dtype=np.uint8, mode="r")
+    n = len(buf)
+    if n < 2 * len(_MCAP_MAGIC) + 29 or buf[:8].tobytes() != _MCAP_MAGIC or buf[-8:].tobytes() != _MCAP_MAGIC:
+        raise FastReadUnsupportedError(f"{files[0]}: not a finished MCAP file")
+    footer = buf[n - 37 : n - 8].tobytes()
+    if footer[0] != 0x02:
+        raise FastReadUnsupportedError(f"{files[0]}: no MCAP footer")
+    (summary_start,) = struct.unpack_from("<Q", footer, 9)
+    if summary_start == 0:
+        raise FastReadUnsupportedError(f"{files[0]}: MCAP file without summary")
+    summary = buf[summary_start : n - 37].tobytes()
+
+    schemas: dict[int, tuple[str, str, str]] = {}
+    channels: dict[int, tuple[str, int, str]] = {}
+    chunks: list[tuple[int, str, dict[int, int]]] = []
+    off = 0
+    while off < len(summary):
+        op = summary[off]
+        (length,) = struct.unpack_from("<Q", summary, off + 1)
+        rec = summary[off + 9 : off + 9 + length]
+        off += 9 + length
+        if op == 0x03:
+            sid, nlen = struct.unpack_from("<HI", rec, 0)
+            name = rec[6 : 6 + nlen].decode()
+            o = 6 + nlen
+            (elen,) = struct.unpack_from("<I", rec, o)
+            encoding = rec[o + 4 : o + 4 + elen].decode()
+            o += 4 + elen
+            (dlen,) = struct.unpack_from("<I", rec, o)
+            schemas[sid] = (name, encoding, rec[o + 4 : o + 4 + dlen].decode())
+        elif op == 0x04:
+            cid, sid, tlen = struct.unpack_from("<HHI", rec, 0)
+            topic = rec[8 : 8 + tlen].decode()
+            o = 8 + tlen
+            (elen,) = struct.unpack_from("<I", rec, o)
+            channels[cid] = (topic, sid, rec[o + 4 : o + 4 + elen].decode())
+        elif op == 0x08:
+            chunk_start, _chunk_len, mlen = struct.unpack_from("<QQI", rec, 16)
+            index = {cid: moff for cid, moff in struct.iter_unpack("<HQ", rec[36 : 36 + mlen])}
+            o = 36 + mlen + 8
+            (clen,) = struct.unpack_from("<I", rec, o)
+            chunks.append((chunk_start, rec[o + 4 : o + 4 + clen].decode(), index))
+
+    out: dict[str, TopicColumns] = {}
+    for topic in topics:
+        cids = [cid for cid, (t, _, _) in channels.items() if t == topic]
+        if len(cids) > 1:
+            raise FastReadUnsupportedError(f"{topic}: {len(cids)} channels")
+        if not cids:
+            raise FastReadUnsupportedError(f"{topic}: not in the bag")
+        cid = cids[0]
+        _, sid, msg_encoding = channels[cid]
+        sname, sencoding, stext = schemas.get(sid, ("", "", ""))
+        if msg_encoding != "cdr" or sencoding != "ros2msg":
+            raise FastReadUnsupportedError(f"{topic}: {msg_encoding} / {sencoding}")
+        times, recs, order = [], [], []
+        for chunk_start, compression, index in chunks:
+            if cid not in index:
+                continue
+            if compression:
+                raise FastReadUnsupportedError(f"{files[0]}: {compression} chunks")
+            head = buf[chunk_start : chunk_start + 64].tobytes()
+            if head[0] != 0x06:
+                raise BagError(f"{files[0]}: no chunk at offset {chunk_start}")
+            (comp_len,) = struct.unpack_from("<I", head, 37)
+            records = chunk_start + 9 + 28 + 4 + comp_len + 8
+            mi = int(index[cid])
+            mhead = buf[mi : mi + 15].tobytes()
+            if mhead[0] != 0x07 or struct.unpack_from("<H", mhead, 9)[0] != cid:
+                raise BagError(f"{files[0]}: no message index at offset {mi}")
+            (nbytes,) = struct.unpack_from("<I", mhead, 11)
+            pairs = np.frombuffer(buf[mi + 15 : mi + 15 + nbytes].tobytes(), dtype="<u8").reshape(-1, 2)
+            times.append(pairs[:, 0].astype(np.int64))
+            recs.append(pairs[:, 1].astype(np.int64) + records)
+            order.append(np.full(len(pairs), chunk_start, dtype=np.int64))
+        if times:
+            t_all, r_all, c_all = np.concatenate(times), np.concatenate(recs), np.concatenate(order)
+            # read_messages' order: by log time, then chunk, then place in the chunk
+            perm = np.lexsort((r_all, c_all, t_all))  # c_all: the chunk's offset in the file
+            t_all, r_all = t_all[perm], r_all[perm]
+        else:
+            t_all = r_all = np.zeros(0, dtype=np.int64)
+        if len(r_all) and (r_all.max() + 31 > n):
+            raise BagError(f"{files[0]}: message index points past the end of the file")
+        rec_head = _gather(buf, r_all, np.dtype("u1"), 31)
+        ok = rec_head[:, 0] == 0x05
+        rec_len = np.ascontiguousarray(rec_head[:, 1:9]).view("<u8")[:, 0].astype(np.int64)
+        chan = np.ascontiguousarray(rec_head[:, 9:11]).view("<u2")[:, 0]
+        if not (np.all(ok) and np.all(chan == cid)):
+            raise BagError(f"{files[0]}: {topic}: message index does not point at its messages")
+        data_start = r_all + 31
+        data_len = rec_len - 22
+        if len(r_all) and (np.any(data_len < 4) or np.any(data_start + data_len > n)):
+            raise BagError(f"{files[0]}: {topic}: truncated message")
+        encap = _gather(buf, data_start, np.dtype("u1"), 2)
+        if len(r_all) and not (np.all(encap[:, 0] == 0) and np.all(encap[:, 1] == 1)):
+            raise FastReadUnsupportedError(f"{topic}: not little-endian plain CDR")
+        walker = _Walker(_parse_schema(sname, stext), buf, data_start + 4, data_len - 4)
+        walker.walk(sname, np.zeros(len(r_all), dtype=np.int64))
+        out[topic] = TopicColumns(topic, buf, t_all, walker.locs)
+    return out
