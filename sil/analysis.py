@@ -6,7 +6,6 @@ target taken from the ACS status (what was commanded); the estimator is judged a
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -14,7 +13,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from membrane_sil import quaternion as Q
 from sil.bag import FastReadUnsupportedError, TopicColumns, read_columns, read_messages
 
 FloatArray = NDArray[np.float64]
@@ -234,33 +232,73 @@ def orbit_plane_axes(r: FloatArray, v: FloatArray) -> FloatArray:
     return np.column_stack([x, np.cross(z, x), z])
 
 
+def _unit_quaternions(q: FloatArray) -> FloatArray:
+    """Rows of (N, 4) scaled to unit norm (as Q.normalize; NaN rows for a zero or non-finite one)."""
+    n = np.sqrt(np.einsum("ij,ij->i", q, q))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return q / np.where(np.isfinite(n) & (n > 0), n, np.nan)[:, None]
+
+
 def euler_312_orbit_deg(data: RunData) -> FloatArray:
-    """(N, 3) thesis 3-1-2 angles alpha_ob (C_ob = R2(a2) R1(a1) R3(a3)), deg, eq. (3-41)."""
-    out = np.zeros((len(data.truth_t), 3))
+    """(N, 3) thesis 3-1-2 angles alpha_ob (C_ob = R2(a2) R1(a1) R3(a3)), deg, eq. (3-41).
+
+    Vectorised Q.to_matrix(q).T @ axes (only the five elements the angles need); equal to the
+    per-sample product to a few units in the last place (summation order).
+    """
+    if len(data.truth_t) == 0:
+        return np.zeros((0, 3))
     axes = orbit_plane_axes(data.position_eci[0], data.velocity_eci[0])  # inertially fixed (Kepler)
-    for k, q in enumerate(data.hub_attitude_eci):
-        c_ob = Q.to_matrix(q).T @ axes  # body <- orbit: C_ib C_io^T
-        out[k] = [
-            math.asin(max(-1.0, min(1.0, c_ob[1, 2]))),
-            math.atan2(-c_ob[0, 2], c_ob[2, 2]),
-            math.atan2(-c_ob[1, 0], c_ob[1, 1]),
+    x, y, z, w = _unit_quaternions(data.hub_attitude_eci).T
+    # columns of R = to_matrix(q): c_ob[i, l] = sum_j R[j, i] axes[j, l]
+    r_col0 = (1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w))
+    r_col1 = (2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w))
+    r_col2 = (2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y))
+
+    def c(col: tuple[FloatArray, ...], k: int) -> FloatArray:
+        return col[0] * axes[0, k] + col[1] * axes[1, k] + col[2] * axes[2, k]
+
+    out = np.column_stack(
+        [
+            np.arcsin(np.clip(c(r_col1, 2), -1.0, 1.0)),
+            np.arctan2(-c(r_col0, 2), c(r_col2, 2)),
+            np.arctan2(-c(r_col1, 0), c(r_col1, 1)),
         ]
+    )
     return np.degrees(out)
 
 
 def estimator_error(data: RunData) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """(times, attitude error rotation vectors in body axes rad (E, 3), 1-sigma (E, 3)) at estimate stamps."""
+    """(times, attitude error rotation vectors in body axes rad (E, 3), 1-sigma (E, 3)) at estimate stamps.
+
+    Vectorised Q.to_rotation_vector(Q.multiply(Q.conjugate(q_truth), q_estimate)).
+    """
     if len(data.estimate_t) == 0:
         return np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3))
     idx = np.clip(np.searchsorted(data.truth_t, data.estimate_t), 0, len(data.truth_t) - 1)
     same = np.abs(data.truth_t[idx] - data.estimate_t) < 1e-9
-    t, err, sig = [], [], []
-    for k in np.nonzero(same & data.estimate_valid)[0]:
-        dq = Q.multiply(Q.conjugate(data.hub_attitude_eci[idx[k]]), data.estimate_q[k])
-        t.append(data.estimate_t[k])
-        err.append(Q.to_rotation_vector(dq))
-        sig.append(np.sqrt(np.clip(np.diag(data.estimate_cov[k])[:3], 0.0, None)))
-    return np.array(t), np.array(err).reshape(-1, 3), np.array(sig).reshape(-1, 3)
+    keep = np.nonzero(same & data.estimate_valid)[0]
+    px, py, pz, pw = data.hub_attitude_eci[idx[keep]].T
+    px, py, pz = -px, -py, -pz  # conjugate
+    qx, qy, qz, qw = data.estimate_q[keep].T
+    dq = np.column_stack(
+        [
+            pw * qx + px * qw + py * qz - pz * qy,
+            pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw,
+            pw * qw - px * qx - py * qy - pz * qz,
+        ]
+    )
+    dq = _unit_quaternions(dq)
+    dq[dq[:, 3] < 0] *= -1.0
+    v = dq[:, :3]
+    s = np.sqrt(np.einsum("ij,ij->i", v, v))
+    small = s < 1e-12
+    with np.errstate(invalid="ignore", divide="ignore"):
+        scale = np.where(small, 2.0, 2.0 * np.arctan2(s, dq[:, 3]) / np.where(small, 1.0, s))
+    err = scale[:, None] * v
+    variances = np.diagonal(data.estimate_cov[keep], axis1=1, axis2=2)[:, :3]
+    sig = np.sqrt(np.clip(variances, 0.0, None))
+    return data.estimate_t[keep], err.reshape(-1, 3), sig.reshape(-1, 3)
 
 
 def convergence_time_s(t: FloatArray, err_deg: FloatArray, threshold_deg: float) -> float | None:

@@ -61,3 +61,40 @@ def test_pointing_error_uses_the_target_in_force() -> None:
     m = A.metrics(data, 0.1, 1000.0, 5.0)
     assert m["pointing_error_final_deg"] == pytest.approx(4.0)
     assert m["convergence_time_s"] is None
+
+
+def test_vectorised_angles_match_the_per_sample_quaternion_maths() -> None:
+    rng = np.random.default_rng(3)
+    n = 400
+    q = rng.normal(size=(n, 4))
+    q[::7] *= 3.0  # not unit: normalised as Q.to_matrix does
+    data = run_data(list(q))
+    data.hub_attitude_eci = q
+    axes = A.orbit_plane_axes(data.position_eci[0], data.velocity_eci[0])
+    want = []
+    for x in q:
+        c = Q.to_matrix(x).T @ axes
+        want.append(
+            [
+                math.asin(max(-1.0, min(1.0, c[1, 2]))),
+                math.atan2(-c[0, 2], c[2, 2]),
+                math.atan2(-c[1, 0], c[1, 1]),
+            ]
+        )
+    np.testing.assert_allclose(A.euler_312_orbit_deg(data), np.degrees(want), rtol=0, atol=1e-9)
+
+    est = q + 1e-3 * rng.normal(size=(n, 4))
+    est[5] = q[5]  # zero error
+    est[9] = -q[9]  # the same rotation, the other sign
+    data.estimate_t = data.truth_t.copy()
+    data.estimate_t[3] += 0.5  # no truth at this stamp
+    data.estimate_q = est
+    data.estimate_cov = rng.normal(size=(n, 6, 6))
+    data.estimate_valid = np.arange(n) % 11 != 0
+    t, err, sig = A.estimator_error(data)
+    keep = [k for k in range(n) if k % 11 != 0 and k != 3]
+    np.testing.assert_array_equal(t, data.estimate_t[keep])
+    want_err = [Q.to_rotation_vector(Q.multiply(Q.conjugate(q[k]), est[k])) for k in keep]
+    np.testing.assert_allclose(err, want_err, rtol=0, atol=1e-15)
+    want_sig = [np.sqrt(np.clip(np.diag(data.estimate_cov[k])[:3], 0.0, None)) for k in keep]
+    np.testing.assert_array_equal(sig, want_sig)
