@@ -68,6 +68,10 @@ def envelope_index(y: NDArray[Any], buckets: int = PLOT_BUCKETS) -> NDArray[np.i
 
 def _line(ax: Any, x: NDArray[Any], y: NDArray[Any], *args: Any, **kwargs: Any) -> None:
     k = envelope_index(y)
+    if len(k) < len(y):
+        # Agg snaps a short path of only horizontal and vertical segments to the pixel grid (1024
+        # vertices at most): the full line never was
+        kwargs.setdefault("snap", False)
     ax.plot(x[k], y[k], *args, **kwargs)
 
 
@@ -85,11 +89,18 @@ def plot_run(data: A.RunData, out: Path, threshold_deg: float) -> list[Path]:
     err = A.pointing_error_deg(data)
     fig, ax = _figure((9, 3.6))
     ax.set_yscale("log")
-    _line(ax, t, np.where(np.isnan(err), np.nan, np.maximum(err, 1e-6)), label="truth: spin axis to target")
+    truth_err = np.where(np.isnan(err), np.nan, np.maximum(err, 1e-6))
+    _line(ax, t, truth_err, label="truth: spin axis to target")
+    est = np.zeros(0)
     if len(data.status_t):
-        est = np.where(data.estimated_error_deg >= 0, data.estimated_error_deg, np.nan)
-        _line(ax, data.status_t, np.maximum(est, 1e-6), lw=0.8, alpha=0.7, label="ACS estimate")
+        est = np.maximum(np.where(data.estimated_error_deg >= 0, data.estimated_error_deg, np.nan), 1e-6)
+        _line(ax, data.status_t, est, lw=0.8, alpha=0.7, label="ACS estimate")
     ax.axhline(threshold_deg, color="k", ls="--", lw=0.8, label=f"threshold {threshold_deg:g} deg")
+    if not (np.isfinite(truth_err).any() or np.isfinite(est).any()):
+        # nothing but the threshold line (no target all run): the limits matplotlib would fall back to,
+        # set here, instead of its "identical low and high ylims" warning from tight_layout
+        ax.set_autoscaley_on(False)
+        ax.set_ylim(*ax.yaxis.get_major_locator().nonsingular(threshold_deg, threshold_deg))
     ax.set(xlabel="sim time [s]", ylabel="pointing error [deg]", title="Pointing error")
     ax.legend(loc="upper right", fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
@@ -135,7 +146,9 @@ def plot_run(data: A.RunData, out: Path, threshold_deg: float) -> list[Path]:
     if len(data.status_t):
         # a post-step line changes only where the mode does: those samples and the last draw it all
         steps = np.unique(np.concatenate(([0], np.flatnonzero(np.diff(data.mode)) + 1, [len(data.mode) - 1])))
-        ax.step(data.status_t[steps], data.mode[steps], where="post")
+        # snapped to pixels (Agg) if the full line has at most 1024 vertices, as it would be
+        snap = None if 2 * len(data.mode) - 1 <= 1024 else False
+        ax.step(data.status_t[steps], data.mode[steps], where="post", snap=snap)
     for tf, reason in data.fdir_t:
         ax.axvline(tf, color="r", lw=0.8)
         ax.annotate(reason[:40], (tf, 0.1), fontsize=7, color="r", rotation=90, va="bottom")

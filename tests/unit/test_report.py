@@ -85,6 +85,16 @@ def test_plot_run_writes_every_plot_without_warnings(tmp_path: Path) -> None:
         assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_no_singular_limits_warning_when_nothing_has_a_target(tmp_path: Path) -> None:
+    data = _run_data(300)
+    data.mode = np.zeros(300, dtype=np.int64)
+    data.target_eci = np.zeros((300, 3))  # safe mode all run: no pointing error to draw
+    data.estimated_error_deg = np.full(300, -1.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # was: "Attempting to set identical low and high ylims"
+        R.plot_run(data, tmp_path, 0.1)
+
+
 def test_make_report_from_a_run_directory(tmp_path: Path) -> None:
     write_bag(tmp_path / "bag")
     (tmp_path / "scenario.yaml").write_text("metrics:\n  convergence_threshold_deg: 0.1\n")
