@@ -6,6 +6,7 @@ target taken from the ACS status (what was commanded); the estimator is judged a
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -60,10 +61,26 @@ def load_run(bag: str | Path) -> RunData:
     particles of the membrane); the same values bit for bit as `load_run_deserialising`, which it falls
     back to for a bag the columnar reader does not handle.
     """
+    key = _bag_key(bag)
+    if key is not None and _last_load and _last_load[0] == key:
+        return dataclasses.replace(_last_load[1])  # the run's metrics, then its report: read once
     try:
-        return _load_columns(bag)
+        data = _load_columns(bag)
     except FastReadUnsupportedError:
-        return load_run_deserialising(bag)
+        data = load_run_deserialising(bag)
+    _last_load[:] = [key, data] if key is not None else []
+    return dataclasses.replace(data)
+
+
+_last_load: list[Any] = []  # [(bag files, sizes, mtimes), RunData] of the last load_run
+
+
+def _bag_key(bag: str | Path) -> tuple[Any, ...] | None:
+    try:
+        files = sorted(Path(bag).iterdir())
+        return tuple((str(f.resolve()), f.stat().st_size, f.stat().st_mtime_ns) for f in files)
+    except OSError:
+        return None
 
 
 def _stamps(c: TopicColumns) -> FloatArray:

@@ -181,5 +181,20 @@ def test_load_run_falls_back_to_deserialising(bag: Path, monkeypatch: pytest.Mon
         raise FastReadUnsupportedError("test")
 
     monkeypatch.setattr(A, "read_columns", unsupported)
+    monkeypatch.setattr(A, "_last_load", [])
+    calls = []
+    full = A.load_run_deserialising
+    monkeypatch.setattr(A, "load_run_deserialising", lambda b: calls.append(b) or full(b))
     data = A.load_run(bag)
-    assert len(data.truth_t) == N
+    assert calls == [bag] and len(data.truth_t) == N
+
+
+def test_load_run_reads_a_bag_once_until_it_changes(bag: Path, tmp_path: Path) -> None:
+    a = A.load_run(bag)
+    b = A.load_run(bag)
+    assert a is not b and a.truth_t is b.truth_t  # the second from the cache (a shallow copy)
+    other = tmp_path / "bag"
+    write_bag(other)
+    c = A.load_run(other)
+    assert c.truth_t is not a.truth_t
+    np.testing.assert_array_equal(c.truth_t, a.truth_t)
