@@ -5,6 +5,8 @@ ROS-free: works from the .msg sources, so bags can be written and read without r
 
 from __future__ import annotations
 
+import mmap
+import os
 import struct
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -380,17 +382,21 @@ def read_columns(path: str | Path, topics: list[str]) -> dict[str, TopicColumns]
     files = sorted(p.glob("*.mcap"))
     if len(files) != 1:
         raise FastReadUnsupportedError(f"{p}: {len(files)} MCAP files")
-    buf: NDArray[np.uint8] = np.memmap(files[0], dtype=np.uint8, mode="r")
+    with open(files[0], "rb") as f:
+        if os.fstat(f.fileno()).st_size == 0:
+            raise FastReadUnsupportedError(f"{files[0]}: empty")
+        mm = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)  # stays mapped while `buf` lives
+    buf: NDArray[np.uint8] = np.frombuffer(mm, dtype=np.uint8)
     n = len(buf)
-    if n < 2 * len(_MCAP_MAGIC) + 29 or buf[:8].tobytes() != _MCAP_MAGIC or buf[-8:].tobytes() != _MCAP_MAGIC:
+    if n < 2 * len(_MCAP_MAGIC) + 29 or mm[:8] != _MCAP_MAGIC or mm[-8:] != _MCAP_MAGIC:
         raise FastReadUnsupportedError(f"{files[0]}: not a finished MCAP file")
-    footer = buf[n - 37 : n - 8].tobytes()
+    footer = mm[n - 37 : n - 8]
     if footer[0] != 0x02:
         raise FastReadUnsupportedError(f"{files[0]}: no MCAP footer")
     (summary_start,) = struct.unpack_from("<Q", footer, 9)
     if summary_start == 0:
         raise FastReadUnsupportedError(f"{files[0]}: MCAP file without summary")
-    summary = buf[summary_start : n - 37].tobytes()
+    summary = mm[summary_start : n - 37]
 
     schemas: dict[int, tuple[str, str, str]] = {}
     channels: dict[int, tuple[str, int, str]] = {}
@@ -441,17 +447,17 @@ def read_columns(path: str | Path, topics: list[str]) -> dict[str, TopicColumns]
                 continue
             if compression:
                 raise FastReadUnsupportedError(f"{files[0]}: {compression} chunks")
-            head = buf[chunk_start : chunk_start + 64].tobytes()
+            head = mm[chunk_start : chunk_start + 64]
             if head[0] != 0x06:
                 raise BagError(f"{files[0]}: no chunk at offset {chunk_start}")
             (comp_len,) = struct.unpack_from("<I", head, 37)
             records = chunk_start + 9 + 28 + 4 + comp_len + 8
             mi = int(index[cid])
-            mhead = buf[mi : mi + 15].tobytes()
+            mhead = mm[mi : mi + 15]
             if mhead[0] != 0x07 or struct.unpack_from("<H", mhead, 9)[0] != cid:
                 raise BagError(f"{files[0]}: no message index at offset {mi}")
             (nbytes,) = struct.unpack_from("<I", mhead, 11)
-            pairs = np.frombuffer(buf[mi + 15 : mi + 15 + nbytes].tobytes(), dtype="<u8").reshape(-1, 2)
+            pairs = np.frombuffer(mm[mi + 15 : mi + 15 + nbytes], dtype="<u8").reshape(-1, 2)
             times.append(pairs[:, 0].astype(np.int64))
             recs.append(pairs[:, 1].astype(np.int64) + records)
             order.append(np.full(len(pairs), chunk_start, dtype=np.int64))
