@@ -38,6 +38,7 @@ from membrane_sil.commands import (
     ModeRequest,
 )
 from membrane_sil.sensor_channels import CHANNELS, ESTIMATOR_CHANNELS
+from membrane_sil.vec3 import cross as cross3
 
 FloatArray = NDArray[np.float64]
 
@@ -169,17 +170,17 @@ class FlightSoftware:
         if req is None or req.mode != MANEUVER:
             return None
         d = np.asarray(req.target_direction, dtype=float)
-        h = np.cross(r, v)
+        h = cross3(r, v)
         normal = h / np.linalg.norm(h)
         if req.target_frame == TARGET_ECI:
             return d
         if req.target_frame == TARGET_ORBIT:  # x to the ascending node, z the orbit normal (thesis §3.1)
-            node = np.cross([0.0, 0.0, 1.0], normal)
+            node = cross3([0.0, 0.0, 1.0], normal)
             n = float(np.linalg.norm(node))
             x = node / n if n > 1e-9 else np.array([1.0, 0.0, 0.0])
-            return np.column_stack([x, np.cross(normal, x), normal]) @ d
+            return np.column_stack([x, cross3(normal, x), normal]) @ d
         if req.target_frame == TARGET_LVLH:  # thesis order: x orbit normal, z nadir, y = z x x
-            return np.column_stack([normal, np.cross(nadir, normal), nadir]) @ d
+            return np.column_stack([normal, cross3(nadir, normal), nadir]) @ d
         if req.target_frame == TARGET_GROUND_POINT:  # membrane normal = Sun-target bisector
             jd = self.epoch_jd + self.now_s / 86400.0
             point = astro.ecef_to_eci(

@@ -50,28 +50,31 @@ class SensorsNode:
         self.counts = dict.fromkeys(SENSOR_TOPICS, 0)
         rosnode.subscribe(node, "/truth/state", self._on_truth)
         self.ready_pub = rosnode.ready_publisher(node)
-        self.classes = {t: type(rosnode.msg_class(rosnode.BY_NAME[t].msgtype)()) for t in SENSOR_TOPICS}
+        # one message per topic, refilled for every sample (each channel writes all the fields it owns;
+        # publish copies at once): no message construction on the step path
+        self.msgs = {t: rosnode.msg_class(rosnode.BY_NAME[t].msgtype)() for t in SENSOR_TOPICS}
+        from membrane_sil_interfaces.msg import StepSync
+
+        self.sync = StepSync()
+        self.sync.topics = list(self.counts)
 
     def _to_msg(self, m: Measurement) -> tuple[str, Any]:
         """The measurement's message, by its row of the channel table."""
         channel = BY_SENSOR[m.sensor]
-        msg = self.classes[channel.topic]()
+        msg = self.msgs[channel.topic]
         rosnode.stamp(msg.header, m.time_ns)
         msg.header.frame_id = channel.frame_id
         channel.to_message(m.value, msg)
         return channel.topic, msg
 
     def _on_truth(self, truth_msg: Any) -> None:
-        from membrane_sil_interfaces.msg import StepSync
-
         for m in self.suite.sample(truth_sample(truth_msg)):
             topic, msg = self._to_msg(m)
             self.endpoints.pubs[topic].publish(msg)
             self.counts[topic] += 1
-        sync = StepSync()
+        sync = self.sync
         sync.header.stamp = truth_msg.header.stamp
         sync.step = truth_msg.step
-        sync.topics = list(self.counts)
         sync.published_counts = list(self.counts.values())
         self.endpoints.pubs["/sensors/sync"].publish(sync)
 

@@ -15,6 +15,7 @@ import numpy as np
 
 from membrane_sil import membrane_layout
 from membrane_sil import quaternion as Q
+from membrane_sil.vec3 import cross as cross3
 from sim_node.plant_interface import ActuatorInput, FloatArray, PlantStateError, PlantTruth
 
 MU0_OVER_4PI = 1e-7
@@ -108,15 +109,15 @@ class StandinPlant:
         m_total = cmd.mtq_dipole_body + np.array([0.0, 0.0, float(cmd.loop_currents @ self._loop_area)])
         r_body = Q.rotate_inverse(q, r)
         rn = float(np.linalg.norm(r_body))
-        gg = 3.0 * self._mu / rn**5 * np.cross(r_body, self._inertia * r_body)  # thesis (3-39) erratum sign
-        return np.cross(m_total, b_body) + gg
+        gg = 3.0 * self._mu / rn**5 * cross3(r_body, self._inertia * r_body)  # thesis (3-39) erratum sign
+        return cross3(m_total, b_body) + gg
 
     def _deriv(
         self, t: float, q: FloatArray, w: FloatArray, cmd: ActuatorInput
     ) -> tuple[FloatArray, FloatArray]:
         wq = np.array([w[0], w[1], w[2], 0.0])
         q_dot = 0.5 * Q.multiply(q, wq)
-        w_dot = (self._torque(t, q, cmd) - np.cross(w, self._inertia * w)) / self._inertia
+        w_dot = (self._torque(t, q, cmd) - cross3(w, self._inertia * w)) / self._inertia
         return q_dot, w_dot
 
     def advance(self, duration_s: float, command: ActuatorInput) -> None:

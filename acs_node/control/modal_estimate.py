@@ -19,6 +19,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from acs_node.control.membrane_model import MembraneModel
 from membrane_sil import quaternion as Q
+from membrane_sil.vec3 import cross as cross3
 
 FloatArray = NDArray[np.float64]
 
@@ -41,9 +42,7 @@ def tilt_and_rate(
     t_eci = t_eci / np.linalg.norm(t_eci)
     w = np.asarray(rate_body, dtype=float)
     t_b = Q.rotate_inverse(q_body_eci, t_eci)
-    tdot_b = -np.cross(w, t_b) + Q.rotate_inverse(
-        q_body_eci, np.cross(np.asarray(target_rate_eci, float), t_eci)
-    )
+    tdot_b = -cross3(w, t_b) + Q.rotate_inverse(q_body_eci, cross3(np.asarray(target_rate_eci, float), t_eci))
     theta = np.array([t_b[1], -t_b[0], 0.0])
     theta_dot = np.array([tdot_b[1], -tdot_b[0], w[2] - spin_rate])
     return theta, theta_dot, float(np.arccos(np.clip(t_b[2], -1.0, 1.0)))

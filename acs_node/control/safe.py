@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from acs_node.control.allocation import ActuatorLimits
+from membrane_sil.vec3 import cross as cross3
 
 FloatArray = NDArray[np.float64]
 
@@ -47,12 +48,12 @@ class SafeController:
             m = np.zeros(3)
             if self._b_prev is not None and time_s > self._t_prev:
                 bdot = (b - self._b_prev) / (time_s - self._t_prev)
-                m = -self.g.bdot_gain * (bdot + self.spin * np.cross([0.0, 0.0, 1.0], b))
+                m = -self.g.bdot_gain * (bdot + self.spin * cross3([0.0, 0.0, 1.0], b))
             self._b_prev, self._t_prev = b.copy(), time_s
         else:
             tau = -self.g.nutation_gain_per_s * self.i_t * np.array([w[0], w[1], 0.0])
             tau[2] = -self.g.spin_gain_per_s * self.i_s * (w[2] - self.spin)
-            m = np.cross(b, tau) / b2 if b2 > 0 else np.zeros(3)
+            m = cross3(b, tau) / b2 if b2 > 0 else np.zeros(3)
         sat = False
         if limits.mtq_dipole_am2 is not None:
             peak = float(np.max(np.abs(m)))

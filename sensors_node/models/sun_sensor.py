@@ -21,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from membrane_sil import quaternion as Q
+from membrane_sil.vec3 import cross as cross3
 from sensors_node.models.base import FloatArray, SensorModel
 from sensors_node.models.errors import quantize, rotation_matrix
 from sensors_node.types import TruthSample
@@ -29,9 +30,9 @@ from sensors_node.types import TruthSample
 def perpendicular_basis(s: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Two unit vectors e1, e2 with (e1, e2, s) right-handed and orthonormal."""
     a = np.eye(3)[int(np.argmin(np.abs(s)))]
-    e1 = np.cross(s, a)
+    e1 = cross3(s, a)
     e1 /= np.linalg.norm(e1)
-    return e1, np.cross(s, e1)
+    return e1, cross3(s, e1)
 
 
 class SunSensorModel(SensorModel):

@@ -11,6 +11,9 @@ from acs_node.control.law import ControlCommand, ControlInput, ControlLaw
 from membrane_sil.commands import MANEUVER, MODE_NAMES, NOMINAL, SAFE
 from tests.acs_control.orbits import circular_orbit
 
+# one worker computes the module fixture once (make test: --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("law_interface_model")
+
 
 @pytest.fixture(scope="module")
 def pair() -> tuple[Controllers, Controllers]:

@@ -14,6 +14,9 @@ import pytest
 
 from tests.acs_estimation.harness import nees, run
 
+# one worker computes the module fixture once (make test: --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("mekf_runs")
+
 ARCSEC = math.pi / 180.0 / 3600.0
 SEEDS = (1, 2, 3)
 DUR = 450.0

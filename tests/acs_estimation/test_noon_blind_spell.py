@@ -23,6 +23,9 @@ from acs_node.estimation.mekf import quat_exp, quat_mul
 from membrane_sil import quaternion as Q
 from tests.acs_estimation.harness import EarthPointingTruth, nees, run
 
+# one worker computes the module fixture once (make test: --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("noon_blind_spell_runs")
+
 ARCSEC = math.pi / 180.0 / 3600.0
 ST_SIGMA = np.array([42.0, 42.0, 283.0]) * ARCSEC  # tracker 1 sigma at 0.1 rad/s (smear), body x, y, z
 

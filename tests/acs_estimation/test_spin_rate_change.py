@@ -25,6 +25,9 @@ from membrane_sil import quaternion as Q
 from sim_node.standin_plant import dipole_field_eci
 from tests.acs_estimation.harness import EarthPointingTruth, EarthTruth, Run, nees, run
 
+# one worker computes the module fixture once (make test: --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("spin_rate_change_runs")
+
 ARCSEC = math.pi / 180.0 / 3600.0
 T_RAMP, RAMP_S, W0, W1 = 300.0, 1000.0, 0.10, 0.17  # s, s, rad/s, rad/s (the full-graph run's range)
 

@@ -13,7 +13,7 @@ from membrane_sil.ros_env import graph_environment
 from sil.bag import BagWriter, topic_counts
 from tests.integration.helpers import ROOT, messages, sil_command, sil_run, truth_tuple
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.xdist_group("replay_recorded")]  # the recorded run, once
 
 
 @pytest.fixture(scope="module")

@@ -24,6 +24,9 @@ from sensors_node.models.suite import MODEL_CLASSES, SENSORS
 from tests.conftest import ROOT
 from tests.sensors.conftest import default_params, truth
 
+# one worker computes the module fixture once (make test: --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("sensor_channels_frames")
+
 # the flight software's order of equal stamps before the table (acs_node/flight_software.py `_ORDER`)
 LEGACY_ORDER = {"gyro": 0, "star_tracker": 1, "magnetometer": 2, "gps": 3, "sun_sensor": 4}
 SUN = [np.sin(np.radians(40.0)), 0.0, np.cos(np.radians(40.0))]

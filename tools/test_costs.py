@@ -1,0 +1,83 @@
+"""Write the "which test costs what" table of docs/testing.md from a pytest JUnit XML report.
+
+    .venv/bin/python -m pytest -q -n 2 --maxschedchunk 1 --junitxml=build/junit.xml
+    .venv/bin/python tools/test_costs.py build/junit.xml --write     # or --print
+
+The table (between the BEGIN/END markers of docs/testing.md) lists every test file with its total
+time and its costliest tests; the sums are worker time (two workers run in parallel).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import xml.etree.ElementTree as ET
+from collections import defaultdict
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+DOC = ROOT / "docs" / "testing.md"
+BEGIN, END = "<!-- BEGIN test costs -->", "<!-- END test costs -->"
+
+
+def test_times(junit: Path) -> list[tuple[str, str, float, str]]:
+    """(file, test name, seconds, outcome) of every test case in the report."""
+    out = []
+    for case in ET.parse(junit).getroot().iter("testcase"):
+        classname = case.get("classname", "")
+        parts = classname.split(".")  # tests.unit.test_x or tests.unit.test_x.TestClass
+        path = next(
+            (
+                f"{'/'.join(parts[:i])}.py"
+                for i in range(len(parts), 0, -1)
+                if (ROOT / "/".join(parts[:i])).with_suffix(".py").is_file()
+            ),
+            classname,
+        )
+        if case.find("skipped") is not None:
+            outcome = "skipped"
+        elif case.find("failure") is not None or case.find("error") is not None:
+            outcome = "FAILED"
+        else:
+            outcome = "passed"
+        out.append((path, case.get("name", ""), float(case.get("time", "0")), outcome))
+    return out
+
+
+def table(cases: list[tuple[str, str, float, str]], top: int = 3) -> str:
+    by_file: dict[str, list[tuple[str, float, str]]] = defaultdict(list)
+    for path, name, seconds, outcome in cases:
+        by_file[path].append((name, seconds, outcome))
+    total = sum(c[2] for c in cases)
+    lines = [
+        f"{len(cases)} tests, {total / 60:.1f} min of worker time in all "
+        f"({sum(1 for c in cases if c[3] == 'skipped')} skipped).",
+        "",
+        "| test file | tests | worker time | costliest tests (s) |",
+        "|---|---|---|---|",
+    ]
+    for path, tests in sorted(by_file.items(), key=lambda kv: -sum(t[1] for t in kv[1])):
+        costly = sorted(tests, key=lambda t: -t[1])[:top]
+        names = ", ".join(f"`{n}` {s:.0f}" for n, s, _ in costly if s >= 1.0)
+        lines.append(f"| `{path}` | {len(tests)} | {sum(t[1] for t in tests):.0f} s | {names} |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("junit", type=Path)
+    ap.add_argument("--write", action="store_true", help=f"replace the table in {DOC.relative_to(ROOT)}")
+    args = ap.parse_args(argv)
+    text = table(test_times(args.junit))
+    if not args.write:
+        sys.stdout.write(text)
+        return 0
+    doc = DOC.read_text()
+    head, rest = doc.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    DOC.write_text(f"{head}{BEGIN}\n{text}{END}{tail}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
