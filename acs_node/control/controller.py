@@ -21,9 +21,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from acs_node.control import model_cache
 from acs_node.control.allocation import ActuatorLimits
 from acs_node.control.config import DEFAULT_MEMBRANE_YAML, load_control_params
-from acs_node.control.feedforward import EarthPointingFeedForward, SplitAnalysis, vibration_free_loop_share
+from acs_node.control.feedforward import EarthPointingFeedForward, SplitAnalysis
 from acs_node.control.law import ControlCommand, ControlInput, ControlLaw
 from acs_node.control.laws import EarthPointingLaw, SafeLaw, SpinAxisManeuverLaw, estimate_toward, nadir
 from acs_node.control.membrane_model import MembraneModel
@@ -110,7 +111,8 @@ class Controllers:
         elif nom["feedforward_split"] == "thesis":
             share = 1.0
         elif nom["feedforward_split"] == "vibration_free":
-            self.split = vibration_free_loop_share(self.model, self.camera_indices)
+            # feedforward.vibration_free_loop_share, from the start-up cache when it holds it
+            self.split = model_cache.loop_share(self.model, self.camera_indices)
             share = self.split.loop_share
         else:
             raise ValueError(

@@ -63,6 +63,13 @@ class MembraneModel:
 
     @classmethod
     def from_params(cls, p: dict[str, Any]) -> MembraneModel:
+        """`compute(p)`, or the same model bit for bit from the start-up cache (model_cache.py)."""
+        from acs_node.control import model_cache
+
+        return model_cache.membrane_model(p)
+
+    @classmethod
+    def compute(cls, p: dict[str, Any]) -> MembraneModel:
         geo = build_geometry(p)
         eq = solve_equilibrium(
             geo.design, geo.masses, geo.free_nodes, geo.hub_mass, geo.elements, geo.spin_rate

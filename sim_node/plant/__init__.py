@@ -2,12 +2,17 @@
 
 `MembranePlant` (membrane_plant.py) implements `sim_node.plant_interface.Plant`. Parameters live in
 `sim_node/params/membrane.yaml`; see docs/plant.md. Exports are lazy so that importing
-`sim_node.plant.parameters` does not pull in numba.
+`sim_node.plant.parameters` does not pull in numba. Importing the package points numba's cache at a
+directory keyed by this package's source (numba_cache.py).
 """
 
 from __future__ import annotations
 
 from typing import Any
+
+from sim_node.plant import numba_cache
+
+numba_cache.configure()  # before forces.py / integrators.py decorate: numba picks the cache dir then
 
 __all__ = ["MembranePlant", "ParameterError", "PlantParameters", "load_parameters"]
 

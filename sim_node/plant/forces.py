@@ -23,6 +23,8 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from sim_node.plant.numba_cache import CACHE  # the source-keyed cache directory (numba_cache.py)
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 UIntArray = NDArray[np.uint64]
@@ -112,7 +114,7 @@ def with_elements(model: KernelModel, **element_arrays: FloatArray) -> KernelMod
     return model._replace(**changes)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def reference_orbit(t: float, model: KernelModel) -> tuple[FloatArray, FloatArray]:
     """Analytic circular reference orbit point and velocity, eci (3-1)-(3-2): u = n t + phi_o."""
     u = model.mean_motion * t + model.orbit_phase
@@ -126,7 +128,7 @@ def reference_orbit(t: float, model: KernelModel) -> tuple[FloatArray, FloatArra
     return r, v
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def differential_gravity(
     x0: float, x1: float, x2: float, p0: float, p1: float, p2: float, r0: float, mu: float
 ) -> tuple[float, float, float]:
@@ -148,7 +150,7 @@ def differential_gravity(
     )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def geomagnetic_field(r_cm: FloatArray, model: KernelModel) -> FloatArray:
     """Centred dipole (3-28) at the CM: B = -mu0/(4 pi r^5) {r^2 m_E - 3 (m_E . r) r}, eci."""
     b = np.zeros(3)
@@ -168,7 +170,7 @@ def geomagnetic_field(r_cm: FloatArray, model: KernelModel) -> FloatArray:
     return b
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def attitude_matrix(q0: float, q1: float, q2: float, q3: float) -> FloatArray:
     """R (body -> eci) of the normalised (x, y, z, w) quaternion."""
     n = math.sqrt(q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
@@ -186,7 +188,7 @@ def attitude_matrix(q0: float, q1: float, q2: float, q3: float) -> FloatArray:
     return r
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def fill_particles(y: FloatArray, model: KernelModel, pos: FloatArray, vel: FloatArray) -> FloatArray:
     """Positions / velocities of all particles (relative to r_ref, eci); returns R (body -> eci)."""
     nf = model.free.size
@@ -216,7 +218,7 @@ def fill_particles(y: FloatArray, model: KernelModel, pos: FloatArray, vel: Floa
     return rot
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _planes_from_particles(pos: FloatArray, vel: FloatArray, model: KernelModel) -> None:
     """Copy (n_p, 3) positions and velocities onto the work planes and zero the force planes."""
     planes = model.work_planes
@@ -229,7 +231,7 @@ def _planes_from_particles(pos: FloatArray, vel: FloatArray, model: KernelModel)
     planes[6:9, :] = 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _add_plane_forces(model: KernelModel, frc: FloatArray) -> None:
     planes = model.work_planes
     plane_of = model.stencil_plane_of
@@ -240,7 +242,7 @@ def _add_plane_forces(model: KernelModel, frc: FloatArray) -> None:
         frc[p, 2] += planes[8, q]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _membrane_runs(model: KernelModel, damping: bool) -> None:
     """Membrane line elements on the filled planes, added to the force planes: tension-only spring
     with buckling plateau (3-8) and damper (3-9), F = k max(l - l0, -l_cr) + c dl/dt along d."""
@@ -278,7 +280,7 @@ def _membrane_runs(model: KernelModel, damping: bool) -> None:
             fz[j] -= s2[e]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _wire_forces(model: KernelModel, b_eci: FloatArray, loop_currents: FloatArray, lorentz: bool) -> None:
     """Wire tension (3-16)-(3-17), bending (3-18)-(3-24) and, if `lorentz`, the Lorentz force
     (3-26)-(3-27) on the filled planes, added to the force planes."""
@@ -362,7 +364,7 @@ def _wire_forces(model: KernelModel, b_eci: FloatArray, loop_currents: FloatArra
         fz[b] -= fa2 + fc2
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def membrane_forces(
     pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
 ) -> None:
@@ -372,7 +374,7 @@ def membrane_forces(
     _add_plane_forces(model, frc)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def structural_forces(
     pos: FloatArray, vel: FloatArray, model: KernelModel, frc: FloatArray, damping: bool
 ) -> None:
@@ -383,7 +385,7 @@ def structural_forces(
     _add_plane_forces(model, frc)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def centre_of_mass_offset(y: FloatArray, model: KernelModel) -> FloatArray:
     """System CM relative to r_ref (eci): free particles + hub (attached masses lumped)."""
     nf = model.free.size
@@ -402,7 +404,7 @@ def centre_of_mass_offset(y: FloatArray, model: KernelModel) -> FloatArray:
     return acc
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def rhs(
     t: float,
     y: FloatArray,
@@ -576,7 +578,7 @@ def rhs(
         )
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def elastic_energy(pos: FloatArray, model: KernelModel) -> float:
     """Strain energy of membrane springs (incl. the buckling plateau), wire springs and joints."""
     energy = 0.0
@@ -607,7 +609,7 @@ def elastic_energy(pos: FloatArray, model: KernelModel) -> float:
     return energy
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def centre_of_mass_velocity(y: FloatArray, model: KernelModel) -> FloatArray:
     """System CM velocity relative to the reference orbit point (eci): free particles + hub."""
     nf = model.free.size
@@ -626,7 +628,7 @@ def centre_of_mass_velocity(y: FloatArray, model: KernelModel) -> FloatArray:
     return v
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def _energy_and_momentum_of(
     y: FloatArray, model: KernelModel, pos: FloatArray, rot: FloatArray, x_cm: FloatArray, v_cm: FloatArray
 ) -> tuple[float, float, FloatArray]:
@@ -659,7 +661,7 @@ def _energy_and_momentum_of(
     return kinetic, elastic_energy(pos, model), h
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float, FloatArray]:
     """(kinetic energy in the CM frame, elastic energy, angular momentum about the CM in eci)."""
     pos = np.zeros((model.n_particles, 3))
@@ -669,7 +671,7 @@ def energy_and_momentum(y: FloatArray, model: KernelModel) -> tuple[float, float
     return _energy_and_momentum_of(y, model, pos, rot, x_cm, centre_of_mass_velocity(y, model))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=CACHE, error_model="numpy")
 def snapshot(
     y: FloatArray, t: float, model: KernelModel, membrane_body: FloatArray
 ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, float]:

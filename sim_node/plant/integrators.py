@@ -3,10 +3,11 @@
 A whole advance (one lockstep period, thousands of steps) runs inside one compiled call: crossing
 Python -> numba per force evaluation would cost ~12 us against ~13 us of physics.
 
-Caching: the kernels in forces.py use `cache=True`. The functions here deliberately do NOT: numba's
-on-disk cache is keyed on the defining file only, so a cached integrator would keep running the
-force code it was compiled against after forces.py changes (observed: a stale cache ran 5x slower
-old code). Compiling these three against the cached kernels costs ~2 s once per process.
+Caching: numba's on-disk cache is keyed on the defining file only, so a cached integrator would keep
+running the force code it was compiled against after forces.py changed (observed: a stale cache ran
+5x slower old code). Kernels and integrators therefore cache into a directory keyed by the source of
+the whole package (numba_cache.py): any edit compiles afresh; unchanged code loads in well under a
+second instead of compiling for seconds.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from sim_node.plant.forces import KernelModel, rhs
+from sim_node.plant.numba_cache import CACHE
 
 FloatArray = NDArray[np.float64]
 
@@ -25,7 +27,7 @@ STATUS_OK = 0
 STATUS_NON_FINITE = 1
 
 
-@njit(cache=False, error_model="numpy")  # see module docstring
+@njit(cache=CACHE, error_model="numpy")
 def _all_finite(y: FloatArray) -> bool:
     for v in y:
         if not math.isfinite(v):
@@ -33,7 +35,7 @@ def _all_finite(y: FloatArray) -> bool:
     return True
 
 
-@njit(cache=False, error_model="numpy")  # see module docstring
+@njit(cache=CACHE, error_model="numpy")
 def _normalise_quaternion(y: FloatArray, offset: int) -> None:
     n = math.sqrt(y[offset] ** 2 + y[offset + 1] ** 2 + y[offset + 2] ** 2 + y[offset + 3] ** 2)
     if n > 0.0:
@@ -41,7 +43,7 @@ def _normalise_quaternion(y: FloatArray, offset: int) -> None:
             y[offset + c] /= n
 
 
-@njit(cache=False, error_model="numpy")  # see module docstring
+@njit(cache=CACHE, error_model="numpy")
 def rk4_step(
     t: float,
     h: float,
@@ -76,7 +78,7 @@ def rk4_step(
     _normalise_quaternion(y, 6 * model.free.size + 6)
 
 
-@njit(cache=False, error_model="numpy")  # see module docstring
+@njit(cache=CACHE, error_model="numpy")
 def rk4_advance(
     y: FloatArray,
     t0: float,
@@ -112,7 +114,7 @@ def rk4_advance(
     return STATUS_OK
 
 
-@njit(cache=False, error_model="numpy")  # see module docstring
+@njit(cache=CACHE, error_model="numpy")
 def evaluate_rhs(
     t: float, y: FloatArray, model: KernelModel, mtq: FloatArray, currents: FloatArray, n_repeat: int
 ) -> FloatArray:
@@ -126,7 +128,7 @@ def evaluate_rhs(
     return dy
 
 
-@njit(cache=False, error_model="numpy")  # see module docstring
+@njit(cache=CACHE, error_model="numpy")
 def _rotate_by_body_rate(y: FloatArray, offset: int, h: float) -> None:
     """q <- q (x) exp([omega h / 2]) with omega the body rate at y[offset + 4 : offset + 7]: the
     exact attitude update for a body rate held over h (Hamilton, scalar last)."""
@@ -145,7 +147,7 @@ def _rotate_by_body_rate(y: FloatArray, offset: int, h: float) -> None:
     y[offset + 3] = qw * pw - qx * px - qy * py - qz * pz
 
 
-@njit(cache=False, error_model="numpy")  # see module docstring
+@njit(cache=CACHE, error_model="numpy")
 def leapfrog_step(
     t: float,
     h: float,
@@ -199,7 +201,7 @@ def leapfrog_step(
         y[ob + 10 + c] = v_half[n3 + 3 + c] + half * dy[ob + 10 + c]
 
 
-@njit(cache=False, error_model="numpy")  # see module docstring
+@njit(cache=CACHE, error_model="numpy")
 def leapfrog_advance(
     y: FloatArray,
     t0: float,
