@@ -6,10 +6,11 @@ parameter file. They are stored exactly (every array with its dtype, shape and m
 scalars with their type) under a key that hashes
 
 * every input: the whole plant parameter mapping (and, for the split, the camera nodes and n_o);
-* the source of every module of acs_node/control and of membrane_sil/membrane_layout.py (the
-  computing code, `SOURCE_FILES`; tests/unit/test_startup_cache.py checks that it covers the
-  project imports of the computing modules);
-* the numerical environment (numpy / scipy versions and builds, interpreter, CPU).
+* the source of every module of acs_node/control and of membrane_sil's membrane_layout.py,
+  params.py and startup_cache.py (the computing code and the format, `SOURCE_FILES`;
+  tests/unit/test_startup_cache.py checks that it covers the project imports of the computing
+  modules);
+* the numerical environment (numpy / scipy versions and builds, BLAS threads, interpreter, CPU).
 
 So a hit returns bit for bit what the computation would return; any edit of an input or of the code
 is a miss. `MEMBRANE_SIL_CACHE=off` computes everything.
@@ -25,6 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from membrane_sil import membrane_layout
+from membrane_sil import params as params_module
 from membrane_sil import startup_cache as sc
 
 if TYPE_CHECKING:
@@ -32,14 +34,20 @@ if TYPE_CHECKING:
     from acs_node.control.membrane_model import MembraneModel
 
 CONTROL_DIR = Path(__file__).resolve().parent
-SOURCE_FILES = (*sorted(CONTROL_DIR.glob("*.py")), Path(membrane_layout.__file__).resolve())
+SOURCE_FILES = (
+    *sorted(CONTROL_DIR.glob("*.py")),
+    Path(membrane_layout.__file__).resolve(),
+    Path(params_module.__file__).resolve(),  # config.py's YAML loader
+    Path(sc.__file__).resolve(),  # the key and the file format
+)
+SOURCE_ROOT = CONTROL_DIR.parents[1]  # SOURCE_FILES are hashed with their names relative to this
 KIND = "acs"
 
 
 @cache
 def code_key() -> str:
     """Hash of the computing code and of the numerical environment (once per process)."""
-    return sc.key_of(sc.hash_files(SOURCE_FILES, CONTROL_DIR.parents[1]), sc.numeric_environment())
+    return sc.key_of(sc.hash_files(SOURCE_FILES, SOURCE_ROOT), sc.numeric_environment())
 
 
 def model_key(params: dict[str, Any]) -> str:
