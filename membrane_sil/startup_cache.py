@@ -1,4 +1,4 @@
-"""Content-addressed on-disk cache for start-up constants (docs/architecture.md, "Start-up caches").
+"""Content-addressed on-disk cache for start-up constants (docs/plant.md §8, docs/control.md).
 
 Two users:
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Project set-up: venv with Python 3.11, pinned packages, ROS wheel fix-up, interface
 # package built into the venv, the project installed editable (gives the `sil` command).
+# Then fills the start-up caches for the default scenario (python -m sil.prewarm).
 # Idempotent: a stamp over every input makes a second run a no-op (< 1 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,9 +15,17 @@ inputs_hash() {
   { cat requirements.lock pyproject.toml tools/setup.sh tools/fix_ros_wheels.sh;
     find "$IFACE" -type f | LC_ALL=C sort | xargs cat; } | sha256sum | cut -d' ' -f1
 }
+# Start-up caches (numba's compiled plant, the flight software's linear model) for the default
+# scenario, so that the first run starts in seconds; computed locally, nothing is downloaded. Its own
+# stamp (in the cache directory, over the sources the caches are keyed on) makes it a no-op when warm.
+prewarm() {
+  "$VENV/bin/python" -m sil.prewarm || echo "set-up: cache pre-warm failed (runs will compute at start-up)" >&2
+}
+
 want=$(inputs_hash)
 if [ -f "$STAMP" ] && [ "$(cat "$STAMP")" = "$want" ] && [ -x "$VENV/bin/sil" ]; then
   echo "set-up: up to date ($VENV)"
+  prewarm
   exit 0
 fi
 
@@ -45,4 +54,5 @@ echo "set-up: installing the project (editable)"
 "$VENV/bin/python" -c "from membrane_sil_interfaces.msg import TruthState, ActuatorCommand; import rclpy, numba, rosbags" \
   || { echo "set-up: import check failed" >&2; exit 1; }
 echo "$want" >"$STAMP"
+prewarm
 echo "set-up: done in $(( $(date +%s) - t0 )) s"
