@@ -86,6 +86,7 @@ class SimNode:
         self.exit_status = "running"
         self.exit_detail = ""  # why the run ended, where the status alone does not say
         self.wall_start = 0.0
+        self.wall_end = 0.0  # when stepping ended (0: still stepping)
         self.wall_plant_s = 0.0  # wall time inside the plant's advance (the graph's critical path ...)
         self.wall_waiting_s = 0.0  # ... and waiting for the ACS command of the step (sensors + ACS + DDS)
 
@@ -188,8 +189,10 @@ class SimNode:
         from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
         c = self.stepper.counters
-        # Before the first step nothing has run: wall time 0, not the age of the monotonic clock.
-        wall = max(time.monotonic() - self.wall_start, 1e-9) if self.wall_start else 1e-9
+        # Before the first step nothing has run: wall time 0, not the age of the monotonic clock; after
+        # the last, the stepping's own (the final acknowledgements are teardown).
+        end = self.wall_end or time.monotonic()
+        wall = max(end - self.wall_start, 1e-9) if self.wall_start else 1e-9
         sim_s = self.stepper.step * self.period_ns * 1e-9
         values = {
             "step": self.stepper.step,
@@ -304,12 +307,23 @@ class SimNode:
             self.exit_status = f"plant_error: {e}"
             self.log.error(f"plant state error, stopping the run: {e}")
             rc = EXIT_PLANT
-        self.publish_diagnostics(final=True)
-        # the last samples reach the recorder: one 5 s budget for all publishers (not 5 s each, which
-        # under load outlasted the runner's stop grace and got the node SIGKILLed)
+        self.wall_end = time.monotonic()
+        # The last samples reach their readers before the final diagnostics go out: the runner stops
+        # the graph when it sees them, and a writer then waits for acknowledgements from readers that
+        # have left until its budget ends. One 5 s budget for all publishers (not 5 s each, which under
+        # load outlasted the runner's stop grace and got the node SIGKILLed).
         deadline = time.monotonic() + ACK_BUDGET_S
-        for pub in self.endpoints.pubs.values():
-            pub.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
+        t_acks = time.monotonic()
+        for name, pub in self.endpoints.pubs.items():
+            if name != "/sim/diagnostics":
+                acked = pub.wait_for_all_acked(Duration(seconds=max(0.0, deadline - time.monotonic())))
+                if not acked:
+                    self.log.warning(f"{name}: not every reader acknowledged the last samples")
+        self.publish_diagnostics(final=True)
+        self.endpoints.pubs["/sim/diagnostics"].wait_for_all_acked(
+            Duration(seconds=max(0.0, deadline - time.monotonic()))
+        )
+        self.log.info(f"final samples acknowledged in {time.monotonic() - t_acks:.2f} s")
         # Under `sil run` the runner stops the graph once it has the final diagnostics; exiting
         # right after publishing could drop the last samples still in flight to the recorder.
         linger_s = 1.0 if self.exit_on_completion else 1e9
