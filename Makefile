@@ -31,7 +31,7 @@ integration: setup
 
 test: setup lint
 	-$(BIN)/fastdds shm clean >/dev/null 2>&1  # stale segments of killed runs only (safe while others run)
-	$(BIN)/python -m pytest -q -n 2 --dist loadgroup $(PYTEST_ARGS)  # docs/testing.md: the long acceptance runs start first, on both workers; a module's costly fixture is computed once (xdist_group)
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup $(PYTEST_ARGS)  # docs/benchmarks.md §6: the long acceptance runs start first, on both workers; a module's costly fixture is computed once (xdist_group)
 
 # Re-resolve requirements.txt into the full pinned set (needs the package registry).
 lock:

@@ -1,9 +1,9 @@
-"""Write the "which test costs what" table of docs/testing.md from a pytest JUnit XML report.
+"""Write the "which test costs what" table of docs/benchmarks.md (section 6) from a pytest JUnit report.
 
-    .venv/bin/python -m pytest -q -n 2 --maxschedchunk 1 --junitxml=build/junit.xml
+    .venv/bin/python -m pytest -q -n 2 --dist loadgroup --junitxml=build/junit.xml
     .venv/bin/python tools/test_costs.py build/junit.xml --write     # or --print
 
-The table (between the BEGIN/END markers of docs/testing.md) lists every test file with its total
+The table (between the BEGIN/END markers of docs/benchmarks.md) lists every test file with its total
 time and its costliest tests; the sums are worker time (two workers run in parallel).
 """
 
@@ -16,7 +16,7 @@ from collections import defaultdict
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-DOC = ROOT / "docs" / "testing.md"
+DOC = ROOT / "docs" / "benchmarks.md"
 BEGIN, END = "<!-- BEGIN test costs -->", "<!-- END test costs -->"
 
 

@@ -7,7 +7,7 @@ scalars with their type) under a key that hashes
 
 * every input: the whole plant parameter mapping (and, for the split, the camera nodes and n_o);
 * the source of every module of acs_node/control and of membrane_sil's membrane_layout.py,
-  params.py and startup_cache.py (the computing code and the format, `SOURCE_FILES`;
+  params.py, startup_cache.py and vec3.py (the computing code and the format, `SOURCE_FILES`;
   tests/unit/test_startup_cache.py checks that it covers the project imports of the computing
   modules);
 * the numerical environment (numpy / scipy versions and builds, BLAS threads, interpreter, CPU).
@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from membrane_sil import membrane_layout
+from membrane_sil import membrane_layout, vec3
 from membrane_sil import params as params_module
 from membrane_sil import startup_cache as sc
 
@@ -39,6 +39,7 @@ SOURCE_FILES = (
     Path(membrane_layout.__file__).resolve(),
     Path(params_module.__file__).resolve(),  # config.py's YAML loader
     Path(sc.__file__).resolve(),  # the key and the file format
+    Path(vec3.__file__).resolve(),  # frames.py, safe.py, modal_estimate.py
 )
 SOURCE_ROOT = CONTROL_DIR.parents[1]  # SOURCE_FILES are hashed with their names relative to this
 KIND = "acs"
