@@ -37,6 +37,7 @@ class GroundNode:
         rosnode.subscribe(node, "/acs/status", self._on_status, rosnode.TELEMETRY_QOS)
         rosnode.subscribe(node, "/acs/actuator_cmd", self._on_actuator_cmd, rosnode.TELEMETRY_QOS)
         self.last_actuator_cmd: Any = None
+        self.onboard_time_ns = 0  # sim time of the newest /acs/status: ground's knowledge of on-board time
         self.telemetry_period_s = float(cfg.get("telemetry_period_s", 10.0))
         self.next_telemetry_s = 0.0
         self.ready_pub = rosnode.ready_publisher(node)
@@ -75,7 +76,7 @@ class GroundNode:
             return response
         self.next_command_id += 1
         msg = fill_command(ModeCommand(), req)
-        msg.header.stamp = self.node.get_clock().now().to_msg()
+        rosnode.stamp(msg.header, self.onboard_time_ns)  # on-board time of the newest telemetry
         self.endpoints.pubs["/ground/mode_cmd"].publish(msg)
         self.log.info(f"command {req.command_id} sent: {MODE_NAMES[req.mode]}")
         response.sent, response.reason = True, "sent"
@@ -94,6 +95,7 @@ class GroundNode:
         )
 
     def _on_status(self, msg: Any) -> None:
+        self.onboard_time_ns = max(self.onboard_time_ns, rosnode.stamp_ns(msg.header))
         t = rosnode.stamp_ns(msg.header) * 1e-9
         if msg.mode != self.last_mode:
             self.log.info(f"t={t:.1f} s: mode {MODE_NAMES.get(msg.mode, msg.mode)} ({msg.mode_reason})")
@@ -177,7 +179,7 @@ class GroundNode:
 
 def main(argv: list[str] | None = None) -> int:
     stop, _ = rosnode.init(argv)
-    node = rosnode.make_node(GROUND)
+    node = rosnode.make_node(GROUND, use_sim_time=False)  # on-board time from telemetry, not /clock
     rc = 1
     try:
         with stop.exit_on_signal():  # nothing produced yet: a signal ends the process at once

@@ -25,11 +25,11 @@ class Topic:
     late_joiner_depth: int = 0  # > 0: transient local, the last N samples reach a reader that joins later
 
 
-# /clock readers: ground_node (use_sim_time: it stamps uplinked commands from its clock) and the
-# recorder. sensors_node and acs_node stamp everything from the step's truth/sensor stamps and never
-# read a clock, so they do not take /clock: a subscription would cost each of them a callback per
-# step on the lockstep chain's core (docs/architecture.md, "Speed").
-_CLOCK_READERS = (GROUND, RECORDER)
+# /clock reader of the graph: the recorder (and any tool a user attaches). No node takes /clock: a
+# subscription costs a callback per step. sensors_node and acs_node stamp everything from the step's
+# truth/sensor stamps; ground_node knows on-board time from the telemetry it receives (/acs/status),
+# as a ground segment does (docs/architecture.md, "Speed").
+_CLOCK_READERS = (RECORDER,)
 
 TOPICS: tuple[Topic, ...] = (
     Topic("/clock", "rosgraph_msgs/msg/Clock", SIM, _CLOCK_READERS),
