@@ -11,6 +11,7 @@ docs/control.md); respect the actuator limits.
 from __future__ import annotations
 
 import math
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -107,11 +108,27 @@ class FlightSoftware:
         self.fdir = Fdir(params["fdir"])
         self.b_last: FloatArray | None = None
         self.camera: tuple[FloatArray, FloatArray] | None = None
-        self.mtq_in_force = np.zeros(3)  # the command applied over the step that just ended
-        self.currents_in_force = np.zeros(self.loop_count)
+        # On-board actuation timing (lockstep.actuation_delay_steps d): the command computed in cycle k
+        # acts over [t_k+d, t_k+d+1]. The command in force over the step that just ended is the one
+        # issued d cycles before the newest: what the MTQ telemetry shows and the magnetometer sees.
+        self.actuation_delay_steps = int(params.get("actuation_delay_steps", 0))
+        self._issued: deque[tuple[FloatArray, FloatArray]] = deque(
+            [(np.zeros(3), np.zeros(self.loop_count))] * (self.actuation_delay_steps + 1),
+            maxlen=self.actuation_delay_steps + 1,
+        )
         self.saturation_time_s = 0.0
         self.epoch_jd = astro.parse_epoch(str(params.get("epoch_utc", "2026-03-20T12:00:00")))
         self.now_s = 0.0
+
+    @property
+    def mtq_in_force(self) -> FloatArray:
+        """MTQ dipole commanded for the step that just ended, A m^2 (body)."""
+        return self._issued[0][0]
+
+    @property
+    def currents_in_force(self) -> FloatArray:
+        """Loop currents commanded for the step that just ended, A."""
+        return self._issued[0][1]
 
     def command(self, req: ModeRequest, now_ns: int) -> list[Ack]:
         """A ground command arrived at sim time `now_ns`; returns its acknowledgement(s)."""
@@ -263,8 +280,7 @@ class FlightSoftware:
         dipole, currents, clipped = self._limit(dipole, currents)
         if saturated or clipped:
             self.saturation_time_s += self.period_s
-        self.mtq_in_force = dipole
-        self.currents_in_force = currents
+        self._issued.append((dipole, currents))
         err = -1.0
         if target is not None and q is not None:
             axis = Q.rotate(q, [0.0, 0.0, 1.0])

@@ -68,6 +68,9 @@ def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str
         | scn.node_params["acs"]
         # the on-board clock: period of the control step, and UTC at t = 0 (synchronised to GPS time)
         | {"period_s": d["lockstep"]["period_s"], "epoch_utc": d["environment"]["epoch_utc"]}
+        # ... and when its commands act (the lockstep's actuation delay: FDIR and the magnetometer
+        # compensation compare with the command in force, not the newest)
+        | {"actuation_delay_steps": d["lockstep"]["actuation_delay_steps"]}
         # the vehicle's parameter file, from which the flight software builds its own membrane model
         | {
             "membrane_params_file": str(out_dir / "params" / "plant.yaml")
