@@ -60,23 +60,12 @@ def stamp_path(scenarios: list[Path]) -> Path:
 
 
 def write_run_params(scenario: Path, out: Path) -> dict[str, dict[str, Any]]:
-    """The parameter files of `sil run SCENARIO --out out` (out/params/), as the runner writes them."""
-    import yaml
-
-    from membrane_sil import params as P
+    """The parameter files of `sil run SCENARIO --out out` (out/params/), written by the runner's own code."""
     from membrane_sil.topics import GRAPH_NODES, RECORDER
-    from sil.runner import node_parameters
+    from sil.runner import write_node_parameters
     from sil.scenario import load_scenario
 
-    scn = load_scenario(scenario)
-    params_dir = out / "params"
-    params_dir.mkdir(parents=True, exist_ok=True)
-    with open(params_dir / "plant.yaml", "w") as f:
-        yaml.safe_dump(scn.plant_params, f, sort_keys=False)
-    configs = node_parameters(scn, out, [*GRAPH_NODES, RECORDER])
-    for node, cfg in configs.items():
-        P.write_ros_params(params_dir / f"{node}.yaml", node, cfg)
-    return configs
+    return write_node_parameters(load_scenario(scenario), out, [*GRAPH_NODES, RECORDER])
 
 
 def _node_config(params_dir: Path, node: str) -> dict[str, Any]:

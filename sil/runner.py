@@ -83,6 +83,20 @@ def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str
     }
 
 
+def write_node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str, dict[str, Any]]:
+    """out_dir/params/: the plant parameter file and every node's ROS parameter file of this run."""
+    import yaml
+
+    params_dir = out_dir / "params"
+    params_dir.mkdir(parents=True, exist_ok=True)
+    with open(params_dir / "plant.yaml", "w") as f:
+        yaml.safe_dump(scn.plant_params, f, sort_keys=False)
+    configs = node_parameters(scn, out_dir, active)
+    for node, cfg in configs.items():
+        P.write_ros_params(params_dir / f"{node}.yaml", node, cfg)
+    return configs
+
+
 @contextlib.contextmanager
 def allocated_domain(domain_id: int | None) -> Iterator[int]:
     """A ROS domain for this run: the given one, or a free one reserved machine-wide."""
@@ -148,14 +162,7 @@ def run_scenario(
     (out / "logs").mkdir(exist_ok=True)
     active = [*GRAPH_NODES, RECORDER]
     params_dir = out / "params"
-    params_dir.mkdir(exist_ok=True)
-    with open(params_dir / "plant.yaml", "w") as f:
-        import yaml
-
-        yaml.safe_dump(scn.plant_params, f, sort_keys=False)
-    configs = node_parameters(scn, out, active)
-    for node, cfg in configs.items():
-        P.write_ros_params(params_dir / f"{node}.yaml", node, cfg)
+    configs = write_node_parameters(scn, out, active)
     (out / "scenario.yaml").write_text(scn.to_yaml())
 
     stop = {"signal": 0}
