@@ -157,6 +157,25 @@ def _check_semantics(data: Mapping[str, Any], plant: dict[str, Any], nodes: Mapp
         raise ScenarioError(f"sensors.{e}") from e
     if data["plant_model"] == "membrane":
         _check_membrane_parameters(plant)
+    _check_environment(data)
+
+
+def _check_environment(data: Mapping[str, Any]) -> None:
+    """The truth world the plant can run: IGRF's validity window, the stand-in's dipole worlds."""
+    from sim_node.environment.igrf_field import check_validity
+    from sim_node.standin_plant import check_environment
+
+    env = data["environment"]
+    try:
+        if env["field_model"] == "igrf":
+            check_validity(str(env["epoch_utc"]), float(data["duration_s"]))
+    except ValueError as e:
+        raise ScenarioError(f"environment.epoch_utc: {e}") from e
+    if data["plant_model"] == "standin":
+        try:
+            check_environment(env)
+        except ValueError as e:
+            raise ScenarioError(str(e)) from e
 
 
 def parse_set(assignment: str) -> tuple[str, Any]:
@@ -232,6 +251,11 @@ def load_scenario(path: str | Path, sets: list[str] | tuple[str, ...] = ()) -> S
                 f"'plant.{owned}' is set by the scenario's top-level '{owned}' section; "
                 f"change {owned}.* instead"
             )
+    if "dipole_sign" in ((raw.get("plant") or {}).get("field") or {}):
+        raise ScenarioError(
+            "'plant.field.dipole_sign' is set by the scenario's environment.field_model "
+            "(dipole_thesis: +z_in, dipole: -z_in); change environment.field_model instead"
+        )
     plant_file = plant_param_file(data["plant_model"])
     plant = merge_checked(P.load_yaml(plant_file) or {}, raw.get("plant", {}), "plant")
     _check_schema(PLANT_SCHEMAS[data["plant_model"]], plant, "plant")

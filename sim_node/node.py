@@ -61,7 +61,14 @@ class SimNode:
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
         self.exit_on_completion = bool(cfg.get("exit_on_completion", True))
         plant_params = load_yaml(cfg["plant_file"])
-        plant = make_plant(cfg["plant_model"], plant_params, cfg["orbit"], cfg["initial"])
+        plant = make_plant(
+            cfg["plant_model"],
+            plant_params,
+            cfg["orbit"],
+            cfg["initial"],
+            cfg["environment"],
+            float(cfg["duration_s"]),
+        )
         warm_up = getattr(plant, "warm_up", None)
         if warm_up is not None:
             warm_up()  # compile before the graph starts, so that the run's wall time is the run's

@@ -56,6 +56,17 @@ class Environment(Section):
         "UTC at sim time 0 (Sun direction, eclipse)", ""
     )
     shadow_earth_radius_m: float = key("cylindrical Earth-shadow radius", "m", ge=6.0e6, le=6.5e6)
+    field_model: Literal["dipole_thesis", "dipole", "igrf"] = key(
+        "truth geomagnetic field: dipole_thesis (the thesis's aligned dipole, m_E along +z_in), dipole "
+        "(physical sign, -z_in) or igrf (IGRF-14, Earth-fixed; docs/environment.md)",
+        "",
+    )
+    orbit_model: Literal["kepler", "j2"] = key(
+        "truth orbit: kepler (the thesis's analytic circular orbit, plant constants) or j2 (point mass + "
+        "J2 propagated, EGM2008 constants; docs/environment.md)",
+        "",
+    )
+    igrf_max_degree: int = key("highest degree of the IGRF truth field", "", ge=1, le=13)
 
 
 class Initial(Section):

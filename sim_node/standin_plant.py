@@ -155,5 +155,34 @@ class StandinPlant:
         )
 
 
-def create(params: dict[str, Any], orbit: dict[str, Any], initial: dict[str, Any]) -> StandinPlant:
+STANDIN_FIELD_SIGNS = {"dipole_thesis": "thesis", "dipole": "physical"}
+
+
+def create(
+    params: dict[str, Any],
+    orbit: dict[str, Any],
+    initial: dict[str, Any],
+    environment: dict[str, Any] | None = None,
+) -> StandinPlant:
+    """The stand-in runs in the dipole worlds on a Kepler orbit (`check_environment`)."""
+    if environment is not None:
+        check_environment(environment)
+        params = dict(params) | {
+            "dipole_sign": STANDIN_FIELD_SIGNS[environment.get("field_model", "dipole_thesis")]
+        }
     return StandinPlant(params, orbit, initial)
+
+
+def check_environment(environment: dict[str, Any]) -> None:
+    """ValueError naming the key when the stand-in cannot run the scenario's truth world."""
+    field_model = environment.get("field_model", "dipole_thesis")
+    if field_model not in STANDIN_FIELD_SIGNS:
+        raise ValueError(
+            f"environment.field_model {field_model!r}: plant_model standin has the dipole fields only "
+            f"({', '.join(STANDIN_FIELD_SIGNS)}); use plant_model membrane"
+        )
+    if environment.get("orbit_model", "kepler") != "kepler":
+        raise ValueError(
+            f"environment.orbit_model {environment.get('orbit_model')!r}: plant_model standin has the "
+            "Kepler orbit only; use plant_model membrane"
+        )

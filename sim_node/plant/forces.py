@@ -32,6 +32,9 @@ UIntArray = NDArray[np.uint64]
 FIELD_OFF = 0
 FIELD_DIPOLE = 1
 FIELD_UNIFORM = 2
+FIELD_TABLE = 3  # linear in time over the current environment grid interval (IGRF, environment.md)
+ORBIT_CIRCULAR = 0  # the analytic circular reference orbit (3-1)-(3-2)
+ORBIT_TABLE = 1  # a cubic Hermite segment of a propagated orbit (J2)
 _ASIN_SERIES_MAX_SIN2 = 0.03**2  # bending joints: series for phi / sin(phi) below |sin(phi)| = 0.03
 
 
@@ -81,9 +84,12 @@ class KernelModel(NamedTuple):
     orbit_phase: float
     orbit_p: FloatArray  # (3,) eci unit vector of x_o (ascending node)
     orbit_q: FloatArray  # (3,) eci unit vector of y_o
+    orbit_model: int  # ORBIT_CIRCULAR | ORBIT_TABLE
+    orbit_segment: FloatArray  # (14,) t0, h, r0, v0, r1, v1 of the current grid interval (ORBIT_TABLE)
     field_model: int
     field_dipole_z: float  # mu0 / (4 pi) * m_E,z  (signed by dipole_sign)
     uniform_field: FloatArray  # (3,) T, eci
+    field_segment: FloatArray  # (8,) t0, h, B0, B1 of the current grid interval (FIELD_TABLE)
     gravity_on: bool
     damping_on: bool
     bending_on: bool
@@ -116,7 +122,10 @@ def with_elements(model: KernelModel, **element_arrays: FloatArray) -> KernelMod
 
 @njit(cache=CACHE, error_model="numpy")
 def reference_orbit(t: float, model: KernelModel) -> tuple[FloatArray, FloatArray]:
-    """Analytic circular reference orbit point and velocity, eci (3-1)-(3-2): u = n t + phi_o."""
+    """Reference orbit point and velocity, eci: analytic circular (3-1)-(3-2), u = n t + phi_o, or
+    the cubic Hermite segment of a propagated orbit (ORBIT_TABLE)."""
+    if model.orbit_model == ORBIT_TABLE:
+        return _hermite_orbit(t, model.orbit_segment)
     u = model.mean_motion * t + model.orbit_phase
     cu, su = math.cos(u), math.sin(u)
     r = np.empty(3)
@@ -125,6 +134,25 @@ def reference_orbit(t: float, model: KernelModel) -> tuple[FloatArray, FloatArra
     for c in range(3):
         r[c] = model.orbit_radius * (cu * model.orbit_p[c] + su * model.orbit_q[c])
         v[c] = rv * (-su * model.orbit_p[c] + cu * model.orbit_q[c])
+    return r, v
+
+
+@njit(cache=CACHE, error_model="numpy")
+def _hermite_orbit(t: float, seg: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Position and velocity of the cubic Hermite through (r0, v0) at t0 and (r1, v1) at t0 + h."""
+    h = seg[1]
+    s = (t - seg[0]) / h
+    s2 = s * s
+    s3 = s2 * s
+    a0, a1, a2, a3 = 2.0 * s3 - 3.0 * s2 + 1.0, (s3 - 2.0 * s2 + s) * h, -2.0 * s3 + 3.0 * s2, (s3 - s2) * h
+    d0, d1 = (6.0 * s2 - 6.0 * s) / h, 3.0 * s2 - 4.0 * s + 1.0
+    d2, d3 = (-6.0 * s2 + 6.0 * s) / h, 3.0 * s2 - 2.0 * s
+    r = np.empty(3)
+    v = np.empty(3)
+    for c in range(3):
+        r0, v0, r1, v1 = seg[2 + c], seg[5 + c], seg[8 + c], seg[11 + c]
+        r[c] = a0 * r0 + a1 * v0 + a2 * r1 + a3 * v1
+        v[c] = d0 * r0 + d1 * v0 + d2 * r1 + d3 * v1
     return r, v
 
 
@@ -151,8 +179,9 @@ def differential_gravity(
 
 
 @njit(cache=CACHE, error_model="numpy")
-def geomagnetic_field(r_cm: FloatArray, model: KernelModel) -> FloatArray:
-    """Centred dipole (3-28) at the CM: B = -mu0/(4 pi r^5) {r^2 m_E - 3 (m_E . r) r}, eci."""
+def geomagnetic_field(t: float, r_cm: FloatArray, model: KernelModel) -> FloatArray:
+    """Centred dipole (3-28) at the CM: B = -mu0/(4 pi r^5) {r^2 m_E - 3 (m_E . r) r}, eci; or the
+    tabulated field (FIELD_TABLE) linear in time over the current grid interval."""
     b = np.zeros(3)
     if model.field_model == FIELD_DIPOLE:
         r2 = r_cm[0] * r_cm[0] + r_cm[1] * r_cm[1] + r_cm[2] * r_cm[2]
@@ -167,6 +196,11 @@ def geomagnetic_field(r_cm: FloatArray, model: KernelModel) -> FloatArray:
         b[0] = model.uniform_field[0]
         b[1] = model.uniform_field[1]
         b[2] = model.uniform_field[2]
+    elif model.field_model == FIELD_TABLE:
+        seg = model.field_segment
+        s = (t - seg[0]) / seg[1]
+        for c in range(3):
+            b[c] = (1.0 - s) * seg[2 + c] + s * seg[5 + c]
     return b
 
 
@@ -468,7 +502,7 @@ def rhs(
     r_cm[0] = r_ref[0] + xc0 / mass_total
     r_cm[1] = r_ref[1] + xc1 / mass_total
     r_cm[2] = r_ref[2] + xc2 / mass_total
-    b_eci = geomagnetic_field(r_cm, model)  # uniform over the craft (§4.5.1)
+    b_eci = geomagnetic_field(t, r_cm, model)  # uniform over the craft (§4.5.1)
 
     _membrane_runs(model, model.damping_on)
     _wire_forces(model, b_eci, loop_currents, model.field_model != FIELD_OFF)
@@ -478,6 +512,8 @@ def rhs(
     # expanded to second order in rho = x - x_b (|rho| < 11 m, so the omitted third-order term is
     # ~1e-11 of the tidal term, 2e-16 m/s^2): no square root or division per particle.
     p0, p1, p2, r0, mu = r_ref[0], r_ref[1], r_ref[2], model.orbit_radius, model.mu
+    if model.orbit_model == ORBIT_TABLE:
+        r0 = math.sqrt(p0 * p0 + p1 * p1 + p2 * p2)
     gravity_on = model.gravity_on
     gb0, gb1, gb2 = 0.0, 0.0, 0.0
     t1, t2, u0, u1, u2 = 0.0, 0.0, 0.0, 0.0, 0.0
@@ -703,4 +739,4 @@ def snapshot(
     spin_axis = np.empty(3)
     for c in range(3):
         spin_axis[c] = rot[c, 2]
-    return q, r_cm, v_cm, geomagnetic_field(r_cm, model), spin_axis, kinetic + elastic
+    return q, r_cm, v_cm, geomagnetic_field(t, r_cm, model), spin_axis, kinetic + elastic

@@ -16,11 +16,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from membrane_sil import quaternion as quat
+from sim_node.environment.constants import GM_EARTH_M3PS2, WGS84_EQUATORIAL_RADIUS_M
+from sim_node.environment.truth_environment import EnvironmentSpec, TruthEnvironment
 from sim_node.plant.equilibrium import SpinningEquilibrium, solve_spinning_equilibrium
 from sim_node.plant.forces import (
     FIELD_DIPOLE,
     FIELD_OFF,
+    FIELD_TABLE,
     FIELD_UNIFORM,
+    ORBIT_CIRCULAR,
+    ORBIT_TABLE,
     KernelModel,
     energy_and_momentum,
     reference_orbit,
@@ -81,9 +86,14 @@ def joint_wire_elements(joint_nodes: IntArray, wire_nodes: IntArray) -> IntArray
     return out
 
 
-def build_kernel_model(params: PlantParameters, geometry: PlantGeometry) -> KernelModel:
-    """Flatten geometry + environment into the numba `KernelModel`."""
+def build_kernel_model(
+    params: PlantParameters, geometry: PlantGeometry, environment: EnvironmentSpec | None = None
+) -> KernelModel:
+    """Flatten geometry + environment into the numba `KernelModel` (`environment`: the tabulated
+    orbit / field models, None = the plant file's own analytic ones)."""
     orbit, field = params.orbit, params.field
+    orbit_table = environment is not None and environment.orbit_model == "j2"
+    field_table = environment is not None and environment.field_model == "igrf" and field.model == "dipole"
     axes = orbit_plane_axes_eci(math.radians(orbit.inclination_deg), math.radians(orbit.raan_deg))
     sign = 1.0 if field.dipole_sign == "thesis" else -1.0
     inertia = np.ascontiguousarray(geometry.hub_inertia_kg_m2, dtype=np.float64)
@@ -139,9 +149,12 @@ def build_kernel_model(params: PlantParameters, geometry: PlantGeometry) -> Kern
         orbit_phase=math.radians(orbit.phase_deg),
         orbit_p=np.ascontiguousarray(axes[:, 0]),
         orbit_q=np.ascontiguousarray(axes[:, 1]),
-        field_model=_FIELD_MODELS[field.model],
+        orbit_model=ORBIT_TABLE if orbit_table else ORBIT_CIRCULAR,
+        orbit_segment=np.zeros(14),
+        field_model=FIELD_TABLE if field_table else _FIELD_MODELS[field.model],
         field_dipole_z=sign * field.vacuum_permeability / (4.0 * math.pi) * field.dipole_moment_a_m2,
         uniform_field=np.asarray(field.uniform_field_eci_t, dtype=np.float64),
+        field_segment=np.zeros(8),
         gravity_on=bool(params.physics.gravity),
         damping_on=bool(params.physics.structural_damping),
         bending_on=bool(params.physics.wire_bending),
@@ -174,13 +187,21 @@ class MembranePlant:
         initial_angular_velocity_offset_body: Sequence[float] | None = None,
         initial_cm_offset_eci: Sequence[float] | None = None,
         initial_cm_velocity_offset_eci: Sequence[float] | None = None,
+        environment: EnvironmentSpec | None = None,
+        duration_s: float | None = None,
     ) -> None:
         self.params = params
         # the thesis geometry, then the selected formulation's version of it (formulation.py)
         self.thesis_geometry: PlantGeometry = build_geometry(params)
         self.geometry: PlantGeometry = apply_formulation(self.thesis_geometry, params)
         self.formulation: str = params.integrator.formulation
-        self._model = build_kernel_model(params, self.geometry)
+        self._model = build_kernel_model(params, self.geometry, environment)
+        # IGRF / J2: tabulated on the environment grid, handed to the kernel one interval at a time
+        self.environment: TruthEnvironment | None = None
+        if environment is not None and environment.tabulated:
+            r0, v0 = self._circular_orbit(0.0)
+            self.environment = TruthEnvironment(environment, duration_s, self._circular_orbit, r0, v0)
+            self._load_environment_segment(0)
         self._dt = formulation_time_step_s(params)
         self._advance = leapfrog_advance if self.formulation == "leapfrog" else rk4_advance
         self._check = params.integrator.finite_check_interval_steps
@@ -206,6 +227,22 @@ class MembranePlant:
         # Reference shape for displacement metrics: the spinning equilibrium in body axes from the
         # CM (the initial tilt is a rigid rotation, so it leaves body-frame positions unchanged).
         self.membrane_reference_body: FloatArray = self.truth().membrane_positions_body
+
+    def _circular_orbit(self, t: float) -> tuple[FloatArray, FloatArray]:
+        """The analytic circular orbit of the plant's orbit constants (3-1)-(3-2), eci."""
+        m = self._model
+        u = m.mean_motion * t + m.orbit_phase
+        r = m.orbit_radius * (math.cos(u) * m.orbit_p + math.sin(u) * m.orbit_q)
+        v = m.orbit_radius * m.mean_motion * (-math.sin(u) * m.orbit_p + math.cos(u) * m.orbit_q)
+        return r, v
+
+    def _load_environment_segment(self, k: int) -> None:
+        env = self.environment
+        assert env is not None
+        if self._model.orbit_model == ORBIT_TABLE:
+            env.orbit_segment(k, self._model.orbit_segment)
+        if self._model.field_model == FIELD_TABLE:
+            env.field_segment(k, self._model.field_segment)
 
     @property
     def membrane_size_m(self) -> float:
@@ -319,14 +356,19 @@ class MembranePlant:
             raise ValueError(f"loop_currents must have {self._n_loops} entries, got {currents.shape}")
         if duration_s == 0.0:
             return
-        n_steps = math.floor(duration_s / self._dt + 1e-9)
-        h_last = duration_s - n_steps * self._dt
-        if h_last < 1e-9 * self._dt:
-            h_last = 0.0
         y = self._state.copy()
-        status = self._advance(
-            y, self._time_s, self._dt, n_steps, h_last, self._model, mtq, currents, self._check
-        )
+        if self.environment is None:
+            status = self._advance_span(y, self._time_s, duration_s, mtq, currents)
+        else:  # one environment grid interval at a time, each with its orbit / field segment
+            env, t, t_end = self.environment, self._time_s, self._time_s + duration_s
+            status = STATUS_OK
+            while status == STATUS_OK and t < t_end - 1e-9 * self._dt:
+                k = env.grid_index(t)
+                t_next = min((k + 1) * env.step_s, t_end)
+                self._load_environment_segment(k)
+                status = self._advance_span(y, t, t_next - t, mtq, currents)
+                t = t_next
+            self._load_environment_segment(env.grid_index(t_end - 1e-9 * self._dt))
         if status != STATUS_OK:
             raise PlantStateError(
                 f"plant state became non-finite while advancing from t = {self._time_s:.6f} s "
@@ -334,6 +376,16 @@ class MembranePlant:
             )
         self._state = y
         self._time_s = self._time_s + duration_s
+
+    def _advance_span(
+        self, y: FloatArray, t: float, span_s: float, mtq: FloatArray, currents: FloatArray
+    ) -> int:
+        n_steps = math.floor(span_s / self._dt + 1e-9)
+        h_last = span_s - n_steps * self._dt
+        if h_last < 1e-9 * self._dt:
+            h_last = 0.0
+        status: int = self._advance(y, t, self._dt, n_steps, h_last, self._model, mtq, currents, self._check)
+        return status
 
     def warm_up(self) -> None:
         """Compile the integrator now (~1.7 s once per process) instead of inside the first step."""
@@ -364,8 +416,11 @@ class MembranePlant:
         return self._model
 
     def reference_orbit_eci(self, time_s: float | None = None) -> tuple[FloatArray, FloatArray]:
-        """Analytic circular reference orbit point (position m, velocity m/s, eci) at `time_s`."""
+        """Reference orbit point (position m, velocity m/s, eci) at `time_s`: the analytic circular
+        orbit, or the propagated one (environment.orbit_model j2)."""
         t = self._time_s if time_s is None else float(time_s)
+        if self.environment is not None:
+            return self.environment.reference_orbit(t)
         r, v = reference_orbit(t, self._model)
         return np.asarray(r), np.asarray(v)
 
@@ -411,10 +466,23 @@ def _vec3(v: Sequence[float] | None) -> FloatArray:
     return arr
 
 
-def create(params: dict[str, Any], orbit: dict[str, Any], initial: dict[str, Any]) -> MembranePlant:
+def create(
+    params: dict[str, Any],
+    orbit: dict[str, Any],
+    initial: dict[str, Any],
+    environment: dict[str, Any] | None = None,
+    duration_s: float | None = None,
+) -> MembranePlant:
     """Build the plant for a scenario: `params` is the merged membrane.yaml, while the scenario's
-    top-level `orbit` and `initial` sections are authoritative for the orbit and initial state."""
+    top-level `orbit`, `initial` and `environment` sections are authoritative for the orbit, the
+    initial state and the truth world (orbit and field models, environment.md)."""
     data = copy.deepcopy(params)
+    spec = environment_spec(environment) if environment is not None else None
+    if spec is not None:
+        data["field"]["dipole_sign"] = spec.dipole_sign
+        if spec.orbit_model == "j2":  # EGM2008 GM, altitude above the WGS-84 equator (constants.py)
+            data["orbit"]["earth_radius_m"] = WGS84_EQUATORIAL_RADIUS_M
+            data["orbit"]["earth_mass_kg"] = GM_EARTH_M3PS2 / float(data["orbit"]["gravitational_constant"])
     data["orbit"] |= {
         "altitude_km": float(orbit["altitude_km"]),
         "inclination_deg": float(orbit["inclination_deg"]),
@@ -427,4 +495,19 @@ def create(params: dict[str, Any], orbit: dict[str, Any], initial: dict[str, Any
         "base_attitude": str(initial.get("base_attitude", "orbit_plane")),
     }
     wx, wy = (float(w) for w in initial["transverse_rate_radps"])
-    return MembranePlant(parameters_from_dict(data), initial_angular_velocity_offset_body=[wx, wy, 0.0])
+    return MembranePlant(
+        parameters_from_dict(data),
+        initial_angular_velocity_offset_body=[wx, wy, 0.0],
+        environment=spec,
+        duration_s=duration_s,
+    )
+
+
+def environment_spec(environment: dict[str, Any]) -> EnvironmentSpec:
+    """The scenario's `environment` section as the plant's truth-world choice."""
+    return EnvironmentSpec(
+        field_model=str(environment.get("field_model", "dipole_thesis")),
+        orbit_model=str(environment.get("orbit_model", "kepler")),
+        epoch_utc=str(environment["epoch_utc"]),
+        igrf_max_degree=int(environment.get("igrf_max_degree", 13)),
+    )

@@ -92,6 +92,25 @@ def test_set_overrides_with_types() -> None:
         ),
         (["ground.timeline=[{t: 1, mode: CRUISE}]"], "bad value for 'ground.timeline[0].mode'"),
         (["environment.epoch_utc=yesterday"], "bad value for 'environment.epoch_utc'"),
+        (["environment.field_model=wmm"], "bad value for 'environment.field_model'"),
+        (["environment.orbit_model=sgp4"], "bad value for 'environment.orbit_model'"),
+        (["environment.igrf_max_degree=14"], "bad value for 'environment.igrf_max_degree'"),
+        (
+            ["environment.field_model=igrf", "environment.epoch_utc='2031-01-01T00:00:00'"],
+            "environment.epoch_utc: epoch 2031-01-01T00:00:00 + 4000 s is outside IGRF-14's validity",
+        ),
+        (
+            ["environment.field_model=igrf", "plant_model=standin"],
+            "environment.field_model 'igrf': plant_model standin",
+        ),
+        (
+            ["environment.orbit_model=j2", "plant_model=standin"],
+            "environment.orbit_model 'j2': plant_model standin",
+        ),
+        (
+            ["plant.field.dipole_sign=physical"],
+            "'plant.field.dipole_sign' is set by the scenario's environment.field_model",
+        ),
     ],
 )
 def test_bad_input_names_the_key(sets: list[str], message: str) -> None:
