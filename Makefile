@@ -8,7 +8,7 @@ OUT ?= bags/demo
 DEMO_DURATION ?= 600
 PYTEST_ARGS ?=
 
-.PHONY: setup demo test lint unit integration lock clean
+.PHONY: setup demo test acceptance lint unit integration lock clean
 
 setup:
 	@bash tools/setup.sh
@@ -29,9 +29,17 @@ unit: setup
 integration: setup
 	$(BIN)/python -m pytest -m ros -q $(PYTEST_ARGS)
 
+# Everything but the orbit-long acceptance runs (< 20 min on a fresh clone, docs/benchmarks.md §6);
+# a module's costly fixture is computed once per worker group (xdist_group).
 test: setup lint
 	-$(BIN)/fastdds shm clean >/dev/null 2>&1  # stale segments of killed runs only (safe while others run)
-	$(BIN)/python -m pytest -q -n 2 --dist loadgroup $(PYTEST_ARGS)  # docs/benchmarks.md §6: the long acceptance runs start first, on both workers; a module's costly fixture is computed once (xdist_group)
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup -m "not acceptance" $(PYTEST_ARGS)
+
+# The whole-graph acceptance runs (tests/acceptance: MANEUVER 10 deg, NOMINAL i = 0 and 10 deg over one
+# orbit, SAFE detumble Monte Carlo), ~30 min on two cores; the orbit-long ones start first.
+acceptance: setup
+	-$(BIN)/fastdds shm clean >/dev/null 2>&1
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup -m acceptance $(PYTEST_ARGS)
 
 # Re-resolve requirements.txt into the full pinned set (needs the package registry).
 lock:
