@@ -100,7 +100,8 @@ class FlightSoftware:
         self.p = params
         self.period_s = period_s
         self.modes = ModeManager()
-        self.estimator = AttitudeEstimator(params["estimator"])
+        epoch_utc = str(params.get("epoch_utc", "2026-03-20T12:00:00"))
+        self.estimator = AttitudeEstimator(params["estimator"], epoch_utc)
         control = control_params(params)
         membrane = params.get("membrane_params_file") or str(DEFAULT_MEMBRANE_YAML)
         self.controllers = Controllers(control, membrane)  # the linear model, built from the parameter file
@@ -117,7 +118,7 @@ class FlightSoftware:
             maxlen=self.actuation_delay_steps + 1,
         )
         self.saturation_time_s = 0.0
-        self.epoch_jd = astro.parse_epoch(str(params.get("epoch_utc", "2026-03-20T12:00:00")))
+        self.epoch_jd = astro.parse_epoch(epoch_utc)
         self.now_s = 0.0
 
     @property

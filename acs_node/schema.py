@@ -97,7 +97,10 @@ class Estimator(Section):
     history_s: float = key("input history kept for late measurements", "s", gt=0)
     nis_log_length: int = key("entries kept in the NIS log", "", ge=1)
     field_dipole_moment_a_m2: float = key("on-board field model: |m_E|", "A m^2", gt=0)
-    field_sign: Literal["thesis", "physical"] = key("on-board field model: dipole sign", "")
+    field_model: Literal["dipole_thesis", "dipole", "igrf"] = key(
+        "on-board field model: the thesis's dipole (+z_in), the physical dipole (-z_in) or IGRF-14", ""
+    )
+    field_igrf_max_degree: int = key("on-board IGRF: highest degree", "", ge=1, le=13)
     orbit_mu_m3ps2: float = key("on-board orbit propagation: G M_E", "m^3/s^2", gt=0)
     orbit_step_s: float = key("maximum RK4 step of the on-board orbit propagation", "s", gt=0)
     orbit_max_age_s: float = key("a GPS fix is propagated at most this long", "s", gt=0)

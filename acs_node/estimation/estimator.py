@@ -42,7 +42,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from acs_node.estimation.divergence import NisMonitor, chi2_quantile
-from acs_node.estimation.field_model import DipoleFieldModel
+from acs_node.estimation.field_model import onboard_field_model
 from acs_node.estimation.mag_calibration import MagCalibration
 from acs_node.estimation.mekf import Mekf, quat_exp, quat_mul
 from acs_node.estimation.orbit import OrbitKnowledge
@@ -81,11 +81,17 @@ class _Event:
 
 
 class AttitudeEstimator:
-    def __init__(self, params: dict[str, Any] | None = None) -> None:
+    def __init__(self, params: dict[str, Any] | None = None, epoch_utc: str = "2026-03-20T12:00:00") -> None:
+        """`epoch_utc`: UTC of on-board time 0 (the IGRF model's Earth rotation and coefficients)."""
         p = default_params() | dict(params or {})
         self.params = p
         self.filter = Mekf(float(p["gyro_arw_rad_rts"]), float(p["gyro_rrw_rad_s15"]))
-        self.field = DipoleFieldModel(float(p["field_dipole_moment_a_m2"]), str(p["field_sign"]))
+        self.field = onboard_field_model(
+            str(p["field_model"]),
+            float(p["field_dipole_moment_a_m2"]),
+            epoch_utc,
+            int(p["field_igrf_max_degree"]),
+        )
         self.orbit = OrbitKnowledge(
             float(p["orbit_mu_m3ps2"]), float(p["orbit_step_s"]), float(p["orbit_max_age_s"])
         )
@@ -227,7 +233,7 @@ class AttitudeEstimator:
         rv = self.orbit.position_velocity(int(t_ns))
         if rv is None:
             return
-        b_ref = self.field.field_eci(rv[0])
+        b_ref = self.field.field_eci(rv[0], t_ns * 1e-9)
         b_pred = self.filter.predicted_body(b_ref)
         if self.valid and self.tracker_active(int(t_ns)):  # learn only on star-tracker attitude
             att_sigma = math.sqrt(max(0.0, float(np.trace(self.filter.P[0:3, 0:3]))) / 3.0)

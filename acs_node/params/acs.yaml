@@ -92,7 +92,10 @@ acs_node:
                                              # star-tracker latency + one 0.1 s step, SN]
       nis_log_length: 100000                 # entries kept in nis_log (telemetry / tests)
       field_dipole_moment_a_m2: 7.72e+22     # A m^2 |m_E| [TH]
-      field_sign: thesis                     # thesis: +z_in (matches the plant) | physical: -z_in [TH]
+      field_model: dipole_thesis             # on-board field model (estimation/field_model.py): dipole_thesis
+                                             # (+z_in, the thesis world) | dipole (physical sign, -z_in) | igrf
+                                             # (IGRF-14 synthesised on board from the coefficient table)
+      field_igrf_max_degree: 13              # on-board IGRF: highest degree (a flight model may carry fewer)
       orbit_mu_m3ps2: 3.98199e+14            # m^3/s^2 G M_E = 6.67e-11 x 5.97e24 [TH; as sim_node standin]
       orbit_step_s: 5.0                      # s maximum RK4 step of the two-body propagation [choice]
       orbit_max_age_s: 3600.0                # s a fix is propagated at most this long [choice]

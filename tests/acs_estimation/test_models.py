@@ -26,6 +26,42 @@ def test_dipole_equator_and_pole() -> None:
         DipoleFieldModel(sign="north")
 
 
+def test_onboard_igrf_synthesis_equals_ppigrf() -> None:
+    """The flight software's own spherical-harmonic sum against ppigrf's at random points, degree
+    13 and a truncated 8 (which differs from the full model by tens of nT at 700-1700 km)."""
+    from datetime import datetime
+
+    import ppigrf
+
+    from acs_node.estimation.field_model import onboard_field_model
+    from acs_node.estimation.igrf_onboard import IgrfOnboard
+
+    epoch = "2026-03-20T12:00:00"
+    rng = np.random.default_rng(7)
+    radius = 6.371e6 + rng.uniform(0.7e6, 1.7e6, 30)
+    colat, lon = rng.uniform(0.05, math.pi - 0.05, 30), rng.uniform(-math.pi, math.pi, 30)
+    for degree in (13, 8):
+        model = IgrfOnboard(epoch, degree)
+        mine = np.array([model.field_spherical(r, c, o) for r, c, o in zip(radius, colat, lon, strict=True)])
+        ref = ppigrf.igrf_gc(
+            radius / 1e3, np.degrees(colat), np.degrees(lon), datetime(2026, 3, 20, 12), max_degree=degree
+        )
+        ref = 1e-9 * np.stack([c.reshape(-1) for c in ref], axis=1)
+        np.testing.assert_allclose(mine, ref, rtol=0, atol=1e-15)
+    full, truncated = IgrfOnboard(epoch, 13), IgrfOnboard(epoch, 8)
+    d = [
+        np.linalg.norm(np.subtract(full.field_spherical(r, c, o), truncated.field_spherical(r, c, o)))
+        for r, c, o in zip(radius, colat, lon, strict=True)
+    ]
+    assert 1e-9 < max(d) < 2e-7
+    # the axial dipole the feed-forward takes: g10 < 0 (physical sign), |m| close to the thesis's 7.72e22
+    m_z = onboard_field_model("igrf", 7.72e22, epoch, 13).axial_dipole_a_m2
+    assert -7.8e22 < m_z < -7.4e22
+    assert onboard_field_model("dipole", 7.72e22, epoch, 13).axial_dipole_a_m2 == -7.72e22
+    with pytest.raises(ValueError, match="estimator.field_model"):
+        onboard_field_model("wmm", 7.72e22, epoch, 13)
+
+
 def kepler(a: float, e: float, t: float) -> tuple[np.ndarray, np.ndarray]:
     """Elliptic orbit in an inclined plane (periapsis at t = 0)."""
     n = math.sqrt(MU / a**3)
