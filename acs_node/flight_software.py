@@ -19,13 +19,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from acs_node.control.config import DEFAULT_MEMBRANE_YAML, control_params
+from acs_node.control.config import DEFAULT_VEHICLE_YAML, control_params
 from acs_node.control.controller import Controllers
 from acs_node.control.law import ControlInput
 from acs_node.estimation.estimator import AttitudeEstimator
 from acs_node.estimation.mag_calibration import own_field
 from acs_node.fdir import Fdir
 from acs_node.mode_manager import Ack, ModeManager
+from acs_node.vehicle import load_vehicle, magnetometer_compensation, model_params
 from membrane_sil import astro
 from membrane_sil import quaternion as Q
 from membrane_sil.commands import (
@@ -102,8 +103,19 @@ class FlightSoftware:
         self.modes = ModeManager()
         self.estimator = AttitudeEstimator(params["estimator"])
         control = control_params(params)
-        membrane = params.get("membrane_params_file") or str(DEFAULT_MEMBRANE_YAML)
-        self.controllers = Controllers(control, membrane)  # the linear model, built from the parameter file
+        # the flight configuration: what the flight software knows of the vehicle (never the plant's file)
+        self.vehicle = load_vehicle(params.get("vehicle_file") or DEFAULT_VEHICLE_YAML)
+        self.controllers = Controllers(control, model_params(self.vehicle))  # the linear model
+        self.compensation = magnetometer_compensation(
+            self.vehicle, params.get("magnetometer_compensation", {}).get("enabled", False)
+        )
+        alignment = self.vehicle["star_tracker"]["alignment_rad"]
+        # q_m (x) exp(alignment)^-1: the tracker's attitude through the believed mounting (none when 0)
+        self._tracker_correction: FloatArray | None = (
+            Q.conjugate(Q.from_rotation_vector(alignment))
+            if any(float(a) != 0.0 for a in alignment)
+            else None
+        )
         self.loop_count = self.controllers.n_loops
         self.fdir = Fdir(params["fdir"])
         self.b_last: FloatArray | None = None
@@ -140,7 +152,11 @@ class FlightSoftware:
         # what the flight software does to an input before the estimator's method of the same name sees
         # it; the other sensors' inputs are passed as they are
         prepare: dict[str, Callable[..., tuple[Any, ...]]] = {
-            "star_tracker": lambda q, valid, sigma, _explained: (q, valid, sigma),  # `explained`: FDIR's
+            "star_tracker": lambda q, valid, sigma, _explained: (
+                self._aligned(q),
+                valid,
+                sigma,
+            ),  # `explained`: FDIR's
             "magnetometer": lambda b: (b - own,),  # without our own MTQ and loop fields
         }
         items: list[tuple[int, int, str, tuple[Any, ...]]] = []
@@ -161,9 +177,13 @@ class FlightSoftware:
 
     def _own_field(self) -> FloatArray:
         """Field of our own MTQ and wire loops at the magnetometer for the command in force."""
-        return own_field(
-            self.p.get("magnetometer_compensation", {}), self.mtq_in_force, self.currents_in_force
-        )
+        return own_field(self.compensation, self.mtq_in_force, self.currents_in_force)
+
+    def _aligned(self, q: Any) -> Any:
+        """A star-tracker quaternion through the believed mounting (vehicle.yaml star_tracker)."""
+        if self._tracker_correction is None:
+            return q
+        return Q.multiply(q, self._tracker_correction)
 
     def _camera_for_model(self) -> FloatArray | None:
         """The camera's displacements of the particles the modal estimate uses (None if not all seen)."""

@@ -26,11 +26,9 @@ class OpenLoop(Section):
 
 class MagnetometerCompensation(Section):
     enabled: bool = key(
-        "subtract the spacecraft's own fields (from the commands) from magnetometer samples", ""
+        "subtract the spacecraft's own fields (from the commands; vehicle.yaml) from magnetometer samples",
+        "",
     )
-    magnetometer_position_body_m: Vector3 = key("magnetometer position, body (ground calibration)", "m")
-    mtq_position_body_m: Vector3 = key("MTQ dipole position, body (ground calibration)", "m")
-    loop_coefficients_t_per_a: list[Vector3] = key("field per ampere of each loop at the magnetometer", "T/A")
 
 
 class Fdir(Section):

@@ -48,3 +48,15 @@ metrics:
 
 record:
   truth_decimation: 1      # record every n-th /truth/state (1 = all)
+
+knowledge:                 # the flight software's knowledge errors (docs/flight_configuration.md): the plant
+                           # keeps the truth, the flight software gets acs_node/params/vehicle.yaml with
+                           # these applied (a fraction e: x -> x (1 + e)); all zero = the design values
+  hub_mass_fraction: 0.0
+  hub_inertia_fraction: [0.0, 0.0, 0.0]     # per body axis
+  membrane_youngs_modulus_fraction: 0.0
+  membrane_areal_density_fraction: 0.0      # applied to membrane.density_kg_m3 (areal = density x thickness)
+  loop_area_fraction: 0.0                   # every loop's magnetic area
+  magnetometer_loop_coefficient_fraction: 0.0   # the compensation's loop coefficients (T/A)
+  magnetometer_mtq_coupling_fraction: 0.0   # the compensation's MTQ dipole field
+  star_tracker_alignment_rad: [0.0, 0.0, 0.0]   # rad rotation vector added to the believed mounting

@@ -8,6 +8,7 @@ Exit codes: 0 completed; 1 the run failed (start-up timeout, node crash, plant e
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import os
 import signal
@@ -36,6 +37,7 @@ NODE_MODULES = {SIM: "sim_node", SENSORS: "sensors_node", ACS: "acs_node", GROUN
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
 ACS_WAIT_S = 5.0  # wall s after sim_node's final diagnostics for acs_node's last outputs
 STOP_GRACE_S = 20.0  # wall s between SIGINT and SIGKILL (sim_node's final acks take up to 5 s + linger)
+VEHICLE_FILE = "vehicle.yaml"  # out_dir/params/: the run's flight configuration (acs_node's knowledge)
 
 
 @dataclass
@@ -71,12 +73,9 @@ def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str
         # ... and when its commands act (the lockstep's actuation delay: FDIR and the magnetometer
         # compensation compare with the command in force, not the newest)
         | {"actuation_delay_steps": d["lockstep"]["actuation_delay_steps"]}
-        # the vehicle's parameter file, from which the flight software builds its own membrane model
-        | {
-            "membrane_params_file": str(out_dir / "params" / "plant.yaml")
-            if d["plant_model"] == "membrane"
-            else ""
-        },
+        # its own knowledge of the vehicle: the flight configuration with the scenario's knowledge errors
+        # (sil/knowledge.py), never the plant's parameter file
+        | {"vehicle_file": str(out_dir / "params" / VEHICLE_FILE)},
         GROUND: common
         | scn.node_params["ground"]
         | {"telemetry_log": str(out_dir / "ground_telemetry.jsonl")},
@@ -84,17 +83,26 @@ def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str
 
 
 def write_node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str, dict[str, Any]]:
-    """out_dir/params/: the plant parameter file and every node's ROS parameter file of this run."""
+    """out_dir/params/: the plant parameter file (the truth), the flight configuration (the flight
+    software's knowledge, `VEHICLE_FILE`) and every node's ROS parameter file of this run."""
     import yaml
+
+    from sil.knowledge import vehicle_yaml
 
     params_dir = out_dir / "params"
     params_dir.mkdir(parents=True, exist_ok=True)
     with open(params_dir / "plant.yaml", "w") as f:
         yaml.safe_dump(scn.plant_params, f, sort_keys=False)
+    (params_dir / VEHICLE_FILE).write_text(vehicle_yaml(scn.data["knowledge"]))
     configs = node_parameters(scn, out_dir, active)
     for node, cfg in configs.items():
         P.write_ros_params(params_dir / f"{node}.yaml", node, cfg)
     return configs
+
+
+def flight_configuration_sha256(out_dir: Path) -> str:
+    """SHA-256 of the bytes of the run's flight configuration (out_dir/params/vehicle.yaml)."""
+    return hashlib.sha256((out_dir / "params" / VEHICLE_FILE).read_bytes()).hexdigest()
 
 
 @contextlib.contextmanager
@@ -244,6 +252,8 @@ def run_scenario(
         "scenario_file": scn.source,
         "seed": scn.seed,
         "plant_model": scn.data["plant_model"],
+        # what the flight software knew of the vehicle: SHA-256 of the run's params/vehicle.yaml bytes
+        "flight_configuration_sha256": flight_configuration_sha256(out),
         "lockstep_mode": scn.data["lockstep"]["mode"],
         "period_s": scn.data["lockstep"]["period_s"],
         "sim_duration_s": float(diag.get("sim_time_s", 0.0)),

@@ -157,6 +157,12 @@ def _check_semantics(data: Mapping[str, Any], plant: dict[str, Any], nodes: Mapp
         raise ScenarioError(f"sensors.{e}") from e
     if data["plant_model"] == "membrane":
         _check_membrane_parameters(plant)
+    from sil.knowledge import check_knowledge
+
+    try:
+        check_knowledge(data["knowledge"])
+    except SchemaError as e:
+        raise ScenarioError(str(e)) from e
 
 
 def parse_set(assignment: str) -> tuple[str, Any]:

@@ -4,11 +4,13 @@ section (`plant` by `plant_model`, `sensors`, `acs`, `ground`). Values of the de
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
+
+from pydantic import Field
 
 from acs_node.schema import AcsParams
 from ground_node.schema import GroundParams
-from membrane_sil.schema import Section, key
+from membrane_sil.schema import Section, SmallAngles3, key
 from sensors_node.schema import SensorsParams
 from sim_node.schema import PLANT_SCHEMAS, RunParams
 
@@ -23,6 +25,35 @@ class Record(Section):
     truth_decimation: int = key("record every n-th /truth/state (1 = all)", "", ge=1)
 
 
+Fraction = Annotated[float, Field(gt=-1, le=1)]
+
+
+class Knowledge(Section):
+    """The flight software's knowledge errors: its vehicle.yaml values with these applied, the plant
+    keeps the truth (docs/flight_configuration.md). A fraction e makes a value x known as x (1 + e)."""
+
+    hub_mass_fraction: float = key("error of the known hub mass, x (1 + e)", "", gt=-1, le=1)
+    hub_inertia_fraction: Annotated[list[Fraction], Field(min_length=3, max_length=3)] = key(
+        "per-axis error of the known hub principal inertia, I_k (1 + e_k); each > -1, <= 1", ""
+    )
+    membrane_youngs_modulus_fraction: float = key(
+        "error of the known membrane Young's modulus, E (1 + e)", "", gt=-1, le=1
+    )
+    membrane_areal_density_fraction: float = key(
+        "error of the known membrane areal density (applied to its density), rho (1 + e)", "", gt=-1, le=1
+    )
+    loop_area_fraction: float = key("error of the known area of every loop, A (1 + e)", "", gt=-1, le=1)
+    magnetometer_loop_coefficient_fraction: float = key(
+        "error of the compensation's loop coefficients at the magnetometer, c (1 + e)", "", gt=-1, le=1
+    )
+    magnetometer_mtq_coupling_fraction: float = key(
+        "error of the compensation's MTQ dipole field at the magnetometer, (1 + e)", "", gt=-1, le=1
+    )
+    star_tracker_alignment_rad: SmallAngles3 = key(
+        "error of the believed star-tracker mounting: added to vehicle.yaml's alignment_rad", "rad"
+    )
+
+
 class ScenarioTop(RunParams):
     """Top level of a scenario file (`scenarios/defaults.yaml`), without the node sections."""
 
@@ -35,6 +66,7 @@ class ScenarioTop(RunParams):
     )
     metrics: Metrics
     record: Record
+    knowledge: Knowledge
 
 
 NODE_SCHEMAS: dict[str, type[Section]] = {"sensors": SensorsParams, "acs": AcsParams, "ground": GroundParams}

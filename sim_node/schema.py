@@ -12,8 +12,9 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Annotated, Literal
 
-from pydantic import AfterValidator, Field, model_validator
+from pydantic import AfterValidator, Field
 
+from membrane_sil.membrane_design import HubDesign, MembraneDesign, WireDesign
 from membrane_sil.schema import Section, Vector2, Vector3, Vector4, key
 
 
@@ -93,50 +94,21 @@ class RunParams(Section):
 # --- the thesis's 221-particle plant (membrane.yaml) ------------------------------------------------
 
 
-class Membrane(Section):
-    side_m: float = key("side of the square membrane", "m", gt=0)
-    cells_per_side: int = key(
-        "grid cells per side (10: 11 x 11 nodes + 100 cell centres = 221 particles)", "", ge=2, le=40
-    )
-    thickness_m: float = key("membrane thickness", "m", gt=0)
-    density_kg_m3: float = key("membrane density", "kg/m^3", gt=0)
-    youngs_modulus_pa: float = key("membrane Young's modulus", "Pa", gt=0)
-    poisson_ratio: float = key("membrane Poisson ratio", "", ge=0, lt=0.5)
+class Membrane(MembraneDesign):
     damping_ratio: float = key("structural damping ratio zeta of each line element (3-9)", "", ge=0)
-    buckling_coefficient_g: float = key("g of the critical compressive displacement (3-7, erratum)", "", ge=0)
 
 
-class Wire(Section):
-    youngs_modulus_pa: float = key("wire Young's modulus (copper)", "Pa", gt=0)
-    thickness_m: float = key("wire thickness", "m", gt=0)
-    width_m: float = key("wire width", "m", gt=0)
-    density_kg_m3: float = key("wire density", "kg/m^3", gt=0)
+class Wire(WireDesign):
     corner_rest_angle_rad: float = key(
         "rest angle of the bending springs at loop corners", "rad", ge=0, le=3.15
     )
     bending_inertia_mode: Literal["by_joint", "out_of_plane", "in_plane"] = key(
         "which bending inertia J_w", ""
     )
-    total_mass_kg: float | None = key("total wire mass (null = density x length)", "kg", gt=0)
-    loops_m: list[Vector4] = key(
-        "loop rectangles (x_min, y_min, x_max, y_max) on grid nodes, body", "m", min_length=1
-    )
-
-    @model_validator(mode="after")
-    def _rectangles(self) -> Wire:
-        for k, (x0, y0, x1, y1) in enumerate(self.loops_m):
-            if not (x1 > x0 and y1 > y0):
-                raise ValueError(f"loops_m[{k}] needs x_max > x_min and y_max > y_min")
-        return self
 
 
-class Hub(Section):
-    mass_kg: float = key("hub mass (attached membrane nodes are added on top)", "kg", gt=0)
-    inertia_diag_kg_m2: Annotated[list[Annotated[float, Field(gt=0)]], Field(min_length=3, max_length=3)] = (
-        key("hub principal inertia (attached node masses are added on top)", "kg m^2")
-    )
+class Hub(HubDesign):
     size_m: Vector3 = key("hub box size", "m")
-    attach_half_width_m: float = key("membrane nodes with |x|, |y| <= this are rigidly attached", "m", gt=0)
 
 
 class PlantOrbit(Section):

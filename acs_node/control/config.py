@@ -1,4 +1,4 @@
-"""Reading the plant parameter file and the control parameter fragment (plain YAML, no plant code)."""
+"""Reading the flight configuration's model blocks and the control parameter fragment (plain YAML)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from typing import Any
 from membrane_sil import params as P
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_MEMBRANE_YAML = REPO_ROOT / "sim_node" / "params" / "membrane.yaml"
+DEFAULT_VEHICLE_YAML = REPO_ROOT / "acs_node" / "params" / "vehicle.yaml"  # the flight configuration
 DEFAULT_CONTROL_YAML = REPO_ROOT / "acs_node" / "params" / "acs.yaml"
 
 
@@ -18,6 +18,19 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise ValueError(f"{path}: expected a mapping at top level")
     return data
+
+
+# the blocks of a flight configuration (vehicle.yaml) the linear membrane model is built from
+MODEL_BLOCKS = ("membrane", "wire", "hub", "initial", "field")
+
+
+def model_params(vehicle: dict[str, Any]) -> dict[str, Any]:
+    """The linear model's inputs: the `MODEL_BLOCKS` of a flight configuration (what
+    `MembraneModel.from_params` takes and the start-up cache keys on)."""
+    try:
+        return {block: vehicle[block] for block in MODEL_BLOCKS}
+    except KeyError as exc:
+        raise ValueError(f"flight configuration: missing block {exc.args[0]!r}") from exc
 
 
 def control_params(acs: dict[str, Any]) -> dict[str, Any]:

@@ -1,6 +1,7 @@
 """Façade: the mode -> law map of the three ACS control modes on top of the thesis laws (docs/control.md).
 
-    ctl = Controllers(params, membrane_yaml_path)          # params: the `control` fragment dict (or None)
+    ctl = Controllers(params, model)   # params: the `control` fragment dict (or None); model: the
+                                       # flight configuration's model blocks, or a vehicle.yaml path
     est = ctl.estimate(q, rate, r, v, camera_disp, t, target_eci=None)   # None target -> nadir
     inp = ControlInput(q, rate, b_body, r, v, t, modal_estimate=est, target_spin_axis_eci=target_eci)
     cmd = ctl.command(MANEUVER, inp)      # mode: membrane_sil.commands SAFE | NOMINAL | MANEUVER
@@ -23,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from acs_node.control import model_cache
 from acs_node.control.allocation import ActuatorLimits
-from acs_node.control.config import DEFAULT_MEMBRANE_YAML, load_control_params
+from acs_node.control.config import DEFAULT_VEHICLE_YAML, load_control_params
 from acs_node.control.feedforward import EarthPointingFeedForward, SplitAnalysis
 from acs_node.control.law import ControlCommand, ControlInput, ControlLaw
 from acs_node.control.laws import EarthPointingLaw, SafeLaw, SpinAxisManeuverLaw, estimate_toward, nadir
@@ -87,10 +88,16 @@ def _gains(cfg: dict[str, Any], n: int) -> PidGains:
 
 class Controllers:
     def __init__(
-        self, params: dict[str, Any] | None = None, membrane_yaml_path: str | Path | None = None
+        self,
+        params: dict[str, Any] | None = None,
+        model: dict[str, Any] | str | Path | None = None,
     ) -> None:
         self.cfg = _merge(load_control_params(), params)  # acs.yaml's control block: the one set of defaults
-        self.model = MembraneModel.from_yaml(membrane_yaml_path or DEFAULT_MEMBRANE_YAML)
+        self.model = (
+            MembraneModel.from_params(model)
+            if isinstance(model, dict)
+            else MembraneModel.from_yaml(model or DEFAULT_VEHICLE_YAML)
+        )
         n = int(self.cfg["n_modes"])
         self.limits = limits_from(self.cfg["limits"])
         self.n_loops = len(self.model.loops)

@@ -79,7 +79,8 @@ class MembraneGeometry:
 
 
 def build_geometry(p: dict[str, Any]) -> MembraneGeometry:
-    """The geometry of the plant parameter file `p` (membrane.yaml, as a mapping)."""
+    """The geometry of the model blocks `p` (vehicle.yaml's, or a plant file's of the same form; the
+    loop areas from `wire.loop_areas_m2` when given, else from the rectangles)."""
     mem, wire, hub = p["membrane"], p["wire"], p["hub"]
     cells, side = int(mem["cells_per_side"]), float(mem["side_m"])
     n = cells + 1
@@ -145,6 +146,10 @@ def build_geometry(p: dict[str, Any]) -> MembraneGeometry:
             wire_mass[b] += 0.5 * lin_density * l0
             if not (on_hub[a] and on_hub[b]):
                 elements.append(Element(int(a), int(b), ew / l0, l0, False, 0.0))
+    if wire.get("loop_areas_m2") is not None:  # the configuration's calibrated areas (vehicle.yaml)
+        if len(wire["loop_areas_m2"]) != len(loops):
+            raise ValueError(f"wire.loop_areas_m2: {len(wire['loop_areas_m2'])} areas for {len(loops)} loops")
+        areas = [float(a) for a in wire["loop_areas_m2"]]
     if wire.get("total_mass_kg") is not None:
         wire_mass *= float(wire["total_mass_kg"]) / wire_mass.sum()
     masses += wire_mass

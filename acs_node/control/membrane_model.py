@@ -1,7 +1,9 @@
-"""The flight software's own linear membrane + hub model (thesis §3.4–3.5, §6.9), from
-membrane.yaml: a thin composition of the four concerns, each in its own module.
+"""The flight software's own linear membrane + hub model (thesis §3.4–3.5, §6.9), from the
+flight configuration (acs_node/params/vehicle.yaml, docs/flight_configuration.md): a thin
+composition of the four concerns, each in its own module.
 
-Built once at start-up from the plant PARAMETER FILE (plain YAML; no plant code is imported):
+Built once at start-up from the configuration's model blocks (membrane, wire, hub, initial, field:
+plain YAML in the plant file's form; no plant code is imported and no plant file is read):
 
 * `membrane_geometry`: 221 particles, Okuizumi springs (3-10)–(3-14), wire loops, mass lumping, the
   13 hub nodes rigid on the hub — the same modelling decisions as the plant's docs/plant.md §3;
@@ -28,7 +30,7 @@ from numpy.typing import NDArray
 
 from acs_node.control import membrane_linearisation as lin_
 from acs_node.control import membrane_modes as modes_
-from acs_node.control.config import DEFAULT_MEMBRANE_YAML, load_yaml
+from acs_node.control.config import DEFAULT_VEHICLE_YAML, load_yaml, model_params
 from acs_node.control.membrane_equilibrium import SpinningEquilibrium, solve_equilibrium
 from acs_node.control.membrane_geometry import (
     Element,
@@ -58,8 +60,9 @@ class MembraneModel:
 
     # ------------------------------------------------------------------ construction
     @classmethod
-    def from_yaml(cls, path: str | Path = DEFAULT_MEMBRANE_YAML) -> MembraneModel:
-        return cls.from_params(load_yaml(path))
+    def from_yaml(cls, path: str | Path = DEFAULT_VEHICLE_YAML) -> MembraneModel:
+        """The model of the flight configuration at `path` (its `MODEL_BLOCKS`)."""
+        return cls.from_params(model_params(load_yaml(path)))
 
     @classmethod
     def from_params(cls, p: dict[str, Any]) -> MembraneModel:

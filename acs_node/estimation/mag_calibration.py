@@ -114,8 +114,10 @@ class MagCalibration:
 
 def own_field(compensation: dict[str, Any], mtq_dipole: ArrayLike, loop_currents: ArrayLike) -> FloatArray:
     """Field of our own MTQ (dipole at its position) and wire loops at the magnetometer, T, body, for
-    the command applied while the sample was taken (`magnetometer_compensation` block of acs.yaml; the
-    flight software subtracts it before the estimator sees a sample)."""
+    the command applied while the sample was taken (the `magnetometer_coupling` of the flight
+    configuration, vehicle.yaml, with acs.yaml's `magnetometer_compensation.enabled`; the flight
+    software subtracts it before the estimator sees a sample). `mtq_field_scale` (default 1) is the
+    calibrated gain on the point-dipole field."""
     c = compensation
     if not c.get("enabled", False):
         return np.zeros(3)
@@ -123,6 +125,6 @@ def own_field(compensation: dict[str, Any], mtq_dipole: ArrayLike, loop_currents
     d = float(np.linalg.norm(r))
     u = r / d
     m = np.asarray(mtq_dipole, dtype=float)
-    b = 1e-7 * (3.0 * u * float(u @ m) - m) / d**3  # mu0 / 4 pi = 1e-7
+    b = float(c.get("mtq_field_scale", 1.0)) * (1e-7 * (3.0 * u * float(u @ m) - m) / d**3)  # mu0/4pi = 1e-7
     loops = np.asarray(c["loop_coefficients_t_per_a"], float).reshape(-1, 3)
     return np.asarray(b + np.asarray(loop_currents, dtype=float)[: len(loops)] @ loops, dtype=float)

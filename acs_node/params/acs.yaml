@@ -1,6 +1,7 @@
 # acs_node parameters (schema: acs_node/schema.py): modes and FDIR, actuator limits, the attitude estimator (docs/estimator.md)
-# and the control laws (docs/control.md). The controllers' linear membrane model is computed at start-up
-# from the plant parameter file (sim_node/params/membrane.yaml, or the run's params/plant.yaml).
+# and the control laws (docs/control.md). What the flight software knows of the vehicle (mass properties,
+# the membrane model it linearises, loop areas, magnetometer coupling, star-tracker mounting) is the flight
+# configuration acs_node/params/vehicle.yaml (the run's params/vehicle.yaml; docs/flight_configuration.md).
 acs_node:
   ros__parameters:
     loop_count: 4
@@ -12,12 +13,9 @@ acs_node:
       mtq_dipole_am2: [0.0, 0.0, 0.0]
       loop_current_a: 0.0         # the same current in every loop, A
     magnetometer_compensation:    # subtract the spacecraft's own fields (known from the commands) before the
-                                  # estimator uses a magnetometer sample; a ground calibration of the
-                                  # sensor/MTQ geometry (same numbers as sensors_node's interference model)
-      enabled: true
-      magnetometer_position_body_m: [1.4, -1.4, 0.9]
-      mtq_position_body_m: [-1.0, 1.0, -0.5]
-      loop_coefficients_t_per_a: [[-9.6005e-09, -5.1453e-08, -4.6526e-08], [1.0403e-08, -1.0403e-08, -2.2042e-08], [5.1453e-08, 9.6005e-09, -4.6526e-08], [-5.0071e-08, 5.0071e-08, 1.9226e-07]]  # T per A of each loop at the magnetometer
+      enabled: true               # estimator uses a magnetometer sample; the coupling (MTQ and loop
+                                  # geometry, a ground calibration) is the flight configuration's
+                                  # magnetometer_coupling (acs_node/params/vehicle.yaml)
     fdir:
       max_rate_radps: 0.5         # body rate magnitude beyond which the ACS goes to SAFE
       sensor_timeout_s: 5.0       # no gyro sample for this long -> SAFE

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from acs_node.control.config import DEFAULT_MEMBRANE_YAML, load_yaml
+from acs_node.control.config import DEFAULT_VEHICLE_YAML, load_yaml
 from acs_node.control.membrane_model import MembraneModel, okuizumi_constants
 
 
@@ -71,7 +71,7 @@ def test_model_is_the_composition_of_its_modules(model: MembraneModel) -> None:
     from acs_node.control.membrane_geometry import build_geometry
     from acs_node.control.membrane_linearisation import measurement_matrix, n_q
 
-    geo = build_geometry(load_yaml(DEFAULT_MEMBRANE_YAML))
+    geo = build_geometry(load_yaml(DEFAULT_VEHICLE_YAML))
     assert np.array_equal(geo.masses, model.masses) and geo.elements == model.elements
     eq = solve_equilibrium(geo.design, geo.masses, geo.free_nodes, geo.hub_mass, geo.elements, geo.spin_rate)
     assert np.array_equal(eq.positions, model.equilibrium) and np.array_equal(eq.slack, model.slack)

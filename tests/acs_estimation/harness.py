@@ -21,6 +21,7 @@ from acs_node.estimation import AttitudeEstimator
 from acs_node.estimation.mag_calibration import own_field
 from acs_node.estimation.mekf import quat_log, quat_mul
 from acs_node.fdir import Fdir
+from acs_node.vehicle import load_vehicle, magnetometer_compensation
 from membrane_sil import astro
 from membrane_sil import params as P
 from membrane_sil import quaternion as Q
@@ -147,7 +148,9 @@ class EarthPointingTruth:
         )
 
 
-COMPENSATION = ACS_PARAMS["magnetometer_compensation"]
+COMPENSATION = magnetometer_compensation(  # what the flight software subtracts (FlightSoftware.compensation)
+    load_vehicle(), ACS_PARAMS["magnetometer_compensation"]["enabled"]
+)
 
 
 def dispatch(est: AttitudeEstimator, m: Measurement, own: np.ndarray | None = None) -> None:

@@ -71,9 +71,15 @@ def test_set_overrides_with_types() -> None:
         ),
         (["plant.wire.loops_m=[[0, 0, .nan, 7.5]]"], "bad value for 'plant.wire.loops_m[0][2]'"),
         (
-            ["acs.magnetometer_compensation.loop_coefficients_t_per_a=[[1e-8, .nan, 0]]"],
-            "bad value for 'acs.magnetometer_compensation.loop_coefficients_t_per_a[0][1]'",
+            ["knowledge.star_tracker_alignment_rad=[1e-5, .nan, 0]"],
+            "bad value for 'knowledge.star_tracker_alignment_rad'",
         ),
+        (["knowledge.inertia_fraction=[0.1, 0, 0]"], "unknown key 'knowledge.inertia_fraction'"),
+        (["knowledge.loop_area_fraction=.nan"], "bad value for 'knowledge.loop_area_fraction'"),
+        (["knowledge.hub_inertia_fraction=[0.1, .inf, 0]"], "bad value for 'knowledge.hub_inertia_fraction'"),
+        (["knowledge.hub_inertia_fraction=[0.1, 0]"], "'knowledge.hub_inertia_fraction'"),
+        (["knowledge.membrane_youngs_modulus_fraction=-1.0"], "'knowledge.membrane_youngs_modulus_fraction'"),
+        (["knowledge.star_tracker_alignment_rad=[0.5, 0, 0]"], "'knowledge.star_tracker_alignment_rad[0]'"),
         (["acs.control.safe.law=pd"], "bad value for 'acs.control.safe.law'"),
         (["acs.estimator.nis_window_probability=1.5"], "'acs.estimator.nis_window_probability': 1.5"),
         (

@@ -172,10 +172,10 @@ def test_cache_root_resolution(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) 
 # ---------------------------------------------------------------------- the flight software's model
 @pytest.fixture(scope="module")
 def computed() -> Any:
-    from acs_node.control.config import DEFAULT_MEMBRANE_YAML, load_yaml
+    from acs_node.control.config import DEFAULT_VEHICLE_YAML, load_yaml, model_params
     from acs_node.control.membrane_model import MembraneModel
 
-    p = load_yaml(DEFAULT_MEMBRANE_YAML)
+    p = model_params(load_yaml(DEFAULT_VEHICLE_YAML))
     return p, MembraneModel.compute(p)
 
 
@@ -280,6 +280,33 @@ def _module_file(name: str) -> Path | None:
         if cand.is_file():
             return cand
     return None
+
+
+def test_model_key_is_the_flight_configurations_and_follows_its_knowledge_errors() -> None:
+    """The controllers' cache keys on the flight configuration's model blocks (what the flight software
+    knows), so every knowledge error on the model misses; the plant's file plays no part."""
+    from acs_node.control import model_cache
+    from acs_node.control.config import model_params
+    from sil.knowledge import effective_vehicle
+    from sil.scenario import load_scenario
+
+    zero = load_scenario(ROOT / "scenarios" / "maneuver_10deg.yaml").data["knowledge"]
+    base = model_cache.model_key(model_params(effective_vehicle(zero)))
+    changes: dict[str, Any] = {
+        "hub_mass_fraction": 0.01,
+        "hub_inertia_fraction": [0.0, 0.0, 0.01],
+        "membrane_youngs_modulus_fraction": -0.1,
+        "membrane_areal_density_fraction": 0.05,
+        "loop_area_fraction": -0.02,
+    }
+    for name, value in changes.items():
+        assert model_cache.model_key(model_params(effective_vehicle(zero | {name: value}))) != base, name
+    for name, value in {
+        "magnetometer_loop_coefficient_fraction": 0.05,
+        "magnetometer_mtq_coupling_fraction": 0.04,
+        "star_tracker_alignment_rad": [1e-5, 0.0, 0.0],
+    }.items():  # not model inputs
+        assert model_cache.model_key(model_params(effective_vehicle(zero | {name: value}))) == base, name
 
 
 def test_model_key_covers_the_computing_code() -> None:
