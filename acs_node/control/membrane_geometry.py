@@ -1,7 +1,7 @@
 """Geometry, spring constants and mass lumping of the FSW's membrane model (thesis §3.4).
 
-Built from the plant PARAMETER FILE (plain YAML; no plant code), with the plant's modelling decisions
-(docs/plant.md §3):
+Built from the flight configuration's model blocks (acs_node/params/vehicle.yaml, in the plant
+file's form; no plant code, no plant file), with the plant's modelling decisions (docs/plant.md §3):
 
 * 221 particles on the flat design grid (`membrane_sil.membrane_layout`), 4 triangles per cell
   (the cell centre is a particle);
