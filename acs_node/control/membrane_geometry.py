@@ -1,7 +1,7 @@
 """Geometry, spring constants and mass lumping of the FSW's membrane model (thesis §3.4).
 
-Built from the plant PARAMETER FILE (plain YAML; no plant code), with the plant's modelling decisions
-(docs/plant.md §3):
+Built from the flight configuration's model blocks (acs_node/params/vehicle.yaml, in the plant
+file's form; no plant code, no plant file), with the plant's modelling decisions (docs/plant.md §3):
 
 * 221 particles on the flat design grid (`membrane_sil.membrane_layout`), 4 triangles per cell
   (the cell centre is a particle);
@@ -79,7 +79,8 @@ class MembraneGeometry:
 
 
 def build_geometry(p: dict[str, Any]) -> MembraneGeometry:
-    """The geometry of the plant parameter file `p` (membrane.yaml, as a mapping)."""
+    """The geometry of the model blocks `p` (vehicle.yaml's, or a plant file's of the same form; the
+    loop areas from `wire.loop_areas_m2` when given, else from the rectangles)."""
     mem, wire, hub = p["membrane"], p["wire"], p["hub"]
     cells, side = int(mem["cells_per_side"]), float(mem["side_m"])
     n = cells + 1
@@ -145,6 +146,10 @@ def build_geometry(p: dict[str, Any]) -> MembraneGeometry:
             wire_mass[b] += 0.5 * lin_density * l0
             if not (on_hub[a] and on_hub[b]):
                 elements.append(Element(int(a), int(b), ew / l0, l0, False, 0.0))
+    if wire.get("loop_areas_m2") is not None:  # the configuration's calibrated areas (vehicle.yaml)
+        if len(wire["loop_areas_m2"]) != len(loops):
+            raise ValueError(f"wire.loop_areas_m2: {len(wire['loop_areas_m2'])} areas for {len(loops)} loops")
+        areas = [float(a) for a in wire["loop_areas_m2"]]
     if wire.get("total_mass_kg") is not None:
         wire_mass *= float(wire["total_mass_kg"]) / wire_mass.sum()
     masses += wire_mass
