@@ -106,7 +106,10 @@ class FlightSoftware:
         control = control_params(params)
         # the flight configuration: what the flight software knows of the vehicle (never the plant's file)
         self.vehicle = load_vehicle(params.get("vehicle_file") or DEFAULT_VEHICLE_YAML)
-        self.controllers = Controllers(control, model_params(self.vehicle))  # the linear model
+        # the linear model from the flight configuration; B0 of the feed-forward from the on-board field model
+        self.controllers = Controllers(
+            control, model_params(self.vehicle), axial_dipole_a_m2=self.estimator.field.axial_dipole_a_m2
+        )
         self.compensation = magnetometer_compensation(
             self.vehicle, params.get("magnetometer_compensation", {}).get("enabled", False)
         )

@@ -12,7 +12,7 @@ the plant's or the sensors' parameter files.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 from pydantic import Field
 
@@ -34,12 +34,6 @@ class OperatingPoint(Section):
     spin_rate_radps: float = key("nominal spin rate the model is linearised about", "rad/s", gt=0)
 
 
-class FieldConstants(Section):
-    dipole_moment_a_m2: float = key("feed-forward dipole field: |m_E|", "A m^2", gt=0)
-    vacuum_permeability: float = key("mu_0", "H/m", gt=0)
-    dipole_sign: Literal["thesis", "physical"] = key("dipole sign: thesis +z_in, physical -z_in", "")
-
-
 class MagnetometerCoupling(Section):
     magnetometer_position_body_m: Vector3 = key("magnetometer position, body", "m")
     mtq_position_body_m: Vector3 = key("MTQ dipole position, body", "m")
@@ -59,7 +53,6 @@ class Vehicle(Section):
     wire: Wire
     hub: HubDesign
     initial: OperatingPoint
-    field: FieldConstants
     magnetometer_coupling: MagnetometerCoupling
     star_tracker: StarTracker
 

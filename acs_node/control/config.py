@@ -21,7 +21,7 @@ def load_yaml(path: str | Path) -> dict[str, Any]:
 
 
 # the blocks of a flight configuration (vehicle.yaml) the linear membrane model is built from
-MODEL_BLOCKS = ("membrane", "wire", "hub", "initial", "field")
+MODEL_BLOCKS = ("membrane", "wire", "hub", "initial")
 
 
 def model_params(vehicle: dict[str, Any]) -> dict[str, Any]:

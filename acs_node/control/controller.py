@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 from acs_node.control import model_cache
 from acs_node.control.allocation import ActuatorLimits
 from acs_node.control.config import DEFAULT_VEHICLE_YAML, load_control_params
-from acs_node.control.feedforward import EarthPointingFeedForward, SplitAnalysis
+from acs_node.control.feedforward import THESIS_AXIAL_DIPOLE_A_M2, EarthPointingFeedForward, SplitAnalysis
 from acs_node.control.law import ControlCommand, ControlInput, ControlLaw
 from acs_node.control.laws import EarthPointingLaw, SafeLaw, SpinAxisManeuverLaw, estimate_toward, nadir
 from acs_node.control.membrane_model import MembraneModel
@@ -91,7 +91,9 @@ class Controllers:
         self,
         params: dict[str, Any] | None = None,
         model: dict[str, Any] | str | Path | None = None,
+        axial_dipole_a_m2: float = THESIS_AXIAL_DIPOLE_A_M2,
     ) -> None:
+        """`axial_dipole_a_m2`: the on-board field model's signed axial dipole (the feed-forward's B0)."""
         self.cfg = _merge(load_control_params(), params)  # acs.yaml's control block: the one set of defaults
         self.model = (
             MembraneModel.from_params(model)
@@ -126,7 +128,7 @@ class Controllers:
                 "control.nominal.feedforward_split must be thesis | vibration_free, "
                 f"got {nom['feedforward_split']!r}"
             )
-        self.ff = EarthPointingFeedForward(self.model, loop_share=share)
+        self.ff = EarthPointingFeedForward(self.model, loop_share=share, axial_dipole_a_m2=axial_dipole_a_m2)
         self.safe_ctl = SafeController(
             self.model.inertia_transverse,
             self.model.inertia_spin,

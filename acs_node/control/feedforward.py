@@ -7,7 +7,8 @@ with the MTQ z dipole and the loop current (5-4), (5-5), matched on the cos i_o 
     I    = κ 2 n_o ω_s Σ m x² / (B0 A_w cos i_o)              (5-10) for κ = 1
 
 m_bx = m_by = 0. n_o, i_o and r come from orbit knowledge (position/velocity), B0 = μ0 |m_E| / (4π r³)
-from the dipole model. The sign follows the field model's dipole sign (thesis: m_E along +z_in).
+from the on-board field model's axial dipole m_z (estimation/field_model.py: the dipole itself, or
+IGRF's g10 term), and so does the sign (thesis: m_E along +z_in, m_z > 0).
 
 κ (`loop_share`) is the fraction of the membrane's torque share 2 Σ m x² that the loops carry; the
 MTQ carries the rest through the hub, so the total torque n_o ω_s I_S is the same for every κ. The
@@ -22,6 +23,7 @@ The feedback term (the pseudo-inverse PID toward nadir) is added by the façade 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -32,6 +34,8 @@ from acs_node.control.frames import orbit_elements
 from acs_node.control.membrane_model import MembraneModel
 
 FloatArray = NDArray[np.float64]
+MU0 = 4.0e-7 * math.pi  # H/m
+THESIS_AXIAL_DIPOLE_A_M2 = 7.72e22  # m_z of the thesis's dipole, +|m_E| z_in (Table 4-1, (3-28))
 
 
 @dataclass(frozen=True)
@@ -97,11 +101,20 @@ def vibration_free_loop_share(
 
 
 class EarthPointingFeedForward:
-    def __init__(self, model: MembraneModel, max_cos_floor: float = 0.05, loop_share: float = 1.0) -> None:
-        f = model.params["field"]
-        self.mu0 = float(f["vacuum_permeability"])
-        self.m_e = float(f["dipole_moment_a_m2"])
-        self.sign = 1.0 if f.get("dipole_sign", "thesis") == "thesis" else -1.0
+    def __init__(
+        self,
+        model: MembraneModel,
+        max_cos_floor: float = 0.05,
+        loop_share: float = 1.0,
+        axial_dipole_a_m2: float = THESIS_AXIAL_DIPOLE_A_M2,
+    ) -> None:
+        """`axial_dipole_a_m2`: the on-board field model's signed axial dipole m_z (eci; + for the
+        thesis's sign, estimation/field_model.py): the aligned dipole the laws (5-9)/(5-10) assume."""
+        if not (math.isfinite(axial_dipole_a_m2) and axial_dipole_a_m2 != 0.0):
+            raise ValueError(f"feed-forward needs a finite, non-zero axial dipole, got {axial_dipole_a_m2!r}")
+        self.mu0 = MU0
+        self.m_e = abs(float(axial_dipole_a_m2))
+        self.sign = math.copysign(1.0, axial_dipole_a_m2)
         self.spin = model.spin_rate
         self.i_s = model.inertia_spin
         self.smx2 = model.sum_m_x2

@@ -44,11 +44,6 @@ hub:                            # mass properties of the rigid hub (the attached
 initial:                        # the operating point the model is linearised about
   spin_rate_radps: 0.1          # rad/s nominal spin [TH: 0.100 rad/s, the thesis erratum of Table 4-1's 0.01]
 
-field:                          # the feed-forward's dipole field constants (acs_node/control/feedforward.py)
-  dipole_moment_a_m2: 7.72e+22  # A m^2 |m_E| [TH]
-  vacuum_permeability: 1.2566370614359173e-06  # H/m, 4 pi 1e-7
-  dipole_sign: thesis           # thesis: m_E along +z_in [TH (5-6), (4-23)] | physical: -z_in
-
 magnetometer_coupling:          # our own fields at the magnetometer, subtracted before the estimator sees a
                                 # sample (acs_node/estimation/mag_calibration.py own_field); the switch is
                                 # acs.yaml's magnetometer_compensation.enabled

@@ -28,9 +28,11 @@ def test_feedforward_constants_from_our_geometry(model: MembraneModel) -> None:
 
 def test_feedforward_sign_follows_dipole_sign() -> None:
     m = MembraneModel.from_yaml()
-    m.params["field"] = dict(m.params["field"], dipole_sign="physical")
-    ff = EarthPointingFeedForward(m).compute(*circular_orbit(0.0))
-    assert ff.mtq_z_am2 < 0 and ff.current_a < 0
+    thesis = EarthPointingFeedForward(m).compute(*circular_orbit(0.0))
+    ff = EarthPointingFeedForward(m, axial_dipole_a_m2=-7.72e22).compute(*circular_orbit(0.0))
+    assert ff.mtq_z_am2 == -thesis.mtq_z_am2 < 0 and ff.current_a == -thesis.current_a < 0
+    with pytest.raises(ValueError, match="axial dipole"):
+        EarthPointingFeedForward(m, axial_dipole_a_m2=float("nan"))
 
 
 @pytest.mark.parametrize("strategy", ["resolve", "scale"])
