@@ -107,8 +107,12 @@ class FlightSoftware:
         # the flight configuration: what the flight software knows of the vehicle (never the plant's file)
         self.vehicle = load_vehicle(params.get("vehicle_file") or DEFAULT_VEHICLE_YAML)
         # the linear model from the flight configuration; B0 of the feed-forward from the on-board field model
+        onboard = self.estimator.field
         self.controllers = Controllers(
-            control, model_params(self.vehicle), axial_dipole_a_m2=self.estimator.field.axial_dipole_a_m2
+            control,
+            model_params(self.vehicle),
+            axial_dipole_a_m2=onboard.axial_dipole_a_m2,
+            field_eci=None if onboard.aligned_dipole else onboard.field_eci,
         )
         self.compensation = magnetometer_compensation(
             self.vehicle, params.get("magnetometer_compensation", {}).get("enabled", False)

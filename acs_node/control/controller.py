@@ -25,7 +25,12 @@ from numpy.typing import ArrayLike, NDArray
 from acs_node.control import model_cache
 from acs_node.control.allocation import ActuatorLimits
 from acs_node.control.config import DEFAULT_VEHICLE_YAML, load_control_params
-from acs_node.control.feedforward import THESIS_AXIAL_DIPOLE_A_M2, EarthPointingFeedForward, SplitAnalysis
+from acs_node.control.feedforward import (
+    THESIS_AXIAL_DIPOLE_A_M2,
+    EarthPointingFeedForward,
+    FieldAt,
+    SplitAnalysis,
+)
 from acs_node.control.law import ControlCommand, ControlInput, ControlLaw
 from acs_node.control.laws import EarthPointingLaw, SafeLaw, SpinAxisManeuverLaw, estimate_toward, nadir
 from acs_node.control.membrane_model import MembraneModel
@@ -92,8 +97,10 @@ class Controllers:
         params: dict[str, Any] | None = None,
         model: dict[str, Any] | str | Path | None = None,
         axial_dipole_a_m2: float = THESIS_AXIAL_DIPOLE_A_M2,
+        field_eci: FieldAt | None = None,
     ) -> None:
-        """`axial_dipole_a_m2`: the on-board field model's signed axial dipole (the feed-forward's B0)."""
+        """`axial_dipole_a_m2`: the on-board field model's signed axial dipole (the feed-forward's B0);
+        `field_eci`: the on-board field model when it is not an aligned dipole (feedforward.py)."""
         self.cfg = _merge(load_control_params(), params)  # acs.yaml's control block: the one set of defaults
         self.model = (
             MembraneModel.from_params(model)
@@ -128,7 +135,9 @@ class Controllers:
                 "control.nominal.feedforward_split must be thesis | vibration_free, "
                 f"got {nom['feedforward_split']!r}"
             )
-        self.ff = EarthPointingFeedForward(self.model, loop_share=share, axial_dipole_a_m2=axial_dipole_a_m2)
+        self.ff = EarthPointingFeedForward(
+            self.model, loop_share=share, axial_dipole_a_m2=axial_dipole_a_m2, field_eci=field_eci
+        )
         self.safe_ctl = SafeController(
             self.model.inertia_transverse,
             self.model.inertia_spin,

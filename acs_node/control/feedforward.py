@@ -34,6 +34,7 @@ from acs_node.control.frames import orbit_elements
 from acs_node.control.membrane_model import MembraneModel
 
 FloatArray = NDArray[np.float64]
+FieldAt = Callable[[FloatArray, float], FloatArray]  # B (T, eci) at (r m eci, on-board time s)
 MU0 = 4.0e-7 * math.pi  # H/m
 THESIS_AXIAL_DIPOLE_A_M2 = 7.72e22  # m_z of the thesis's dipole, +|m_E| z_in (Table 4-1, (3-28))
 
@@ -107,9 +108,12 @@ class EarthPointingFeedForward:
         max_cos_floor: float = 0.05,
         loop_share: float = 1.0,
         axial_dipole_a_m2: float = THESIS_AXIAL_DIPOLE_A_M2,
+        field_eci: FieldAt | None = None,
     ) -> None:
         """`axial_dipole_a_m2`: the on-board field model's signed axial dipole m_z (eci; + for the
-        thesis's sign, estimation/field_model.py): the aligned dipole the laws (5-9)/(5-10) assume."""
+        thesis's sign, estimation/field_model.py): the aligned dipole the laws (5-9)/(5-10) assume.
+        `field_eci(r, t)`: the on-board field model itself, for a field that is not an aligned dipole
+        (IGRF): the laws then take the field's orbit-normal component where they take -B0 cos i."""
         if not (math.isfinite(axial_dipole_a_m2) and axial_dipole_a_m2 != 0.0):
             raise ValueError(f"feed-forward needs a finite, non-zero axial dipole, got {axial_dipole_a_m2!r}")
         self.mu0 = MU0
@@ -121,16 +125,34 @@ class EarthPointingFeedForward:
         self.a_w = model.total_loop_area_m2
         self.cos_floor = max_cos_floor  # |cos i| floor: the law diverges near polar orbits
         self.loop_share = float(loop_share)  # κ: 1 = thesis (5-9)/(5-10)
+        self.field_eci = field_eci
 
     def b0(self, r_norm_m: float) -> float:
         return self.mu0 * self.m_e / (4.0 * np.pi * r_norm_m**3)
 
-    def compute(self, r_eci: ArrayLike, v_eci: ArrayLike) -> FeedForward:
+    def compute(self, r_eci: ArrayLike, v_eci: ArrayLike, t_s: float = 0.0) -> FeedForward:
+        """The constant inputs at orbit knowledge (r, v) and on-board time t.
+
+        The torque a nadir-locked spinner needs, n_o ω_s I_S along h × s (s the spin axis, h the orbit
+        normal), is what m_z s × B gives through the field's orbit-normal component B_h = B . h:
+        m_z = n_o ω_s I_S / (-B_h). For the aligned dipole, B_h = -s_E B0 cos i along the whole orbit
+        (s_E the dipole sign), which is (5-9)/(5-10); with `field_eci` B_h is the model's at (r, t)."""
         n_o, inc, _ = orbit_elements(r_eci, v_eci)
         b0 = self.b0(float(np.linalg.norm(np.asarray(r_eci, dtype=float))))
-        c = float(np.cos(inc))
-        c = np.copysign(max(abs(c), self.cos_floor), c)
         kw = self.loop_share * 2.0 * self.smx2  # the loops' share of I_S
-        m_bz = self.sign * n_o * self.spin * (self.i_s - kw) / (b0 * c)
-        cur = self.sign * n_o * self.spin * kw / (b0 * self.a_w * c)
-        return FeedForward(float(m_bz), float(cur), float(n_o), inc, b0)
+        if self.field_eci is None:
+            c = float(np.cos(inc))
+            c = np.copysign(max(abs(c), self.cos_floor), c)
+            m_bz = self.sign * n_o * self.spin * (self.i_s - kw) / (b0 * c)
+            cur = self.sign * n_o * self.spin * kw / (b0 * self.a_w * c)
+            return FeedForward(float(m_bz), float(cur), float(n_o), inc, b0)
+        r, v = np.asarray(r_eci, dtype=float), np.asarray(v_eci, dtype=float)
+        h = np.cross(r, v)
+        h /= float(np.linalg.norm(h))
+        b = self.field_eci(r, t_s)
+        minus_b_h = -float(b @ h)
+        floor = self.cos_floor * float(np.linalg.norm(b))  # as the |cos i| floor of (5-9)
+        minus_b_h = math.copysign(max(abs(minus_b_h), floor), minus_b_h)
+        m_bz = n_o * self.spin * (self.i_s - kw) / minus_b_h
+        cur = n_o * self.spin * kw / (self.a_w * minus_b_h)
+        return FeedForward(float(m_bz), float(cur), float(n_o), inc, float(np.linalg.norm(b)))

@@ -129,7 +129,7 @@ class EarthPointingLaw:
     def command(self, inp: ControlInput) -> ControlCommand:
         n_in = 4 if self.pid.current_mode == "common" else 3 + self.n_loops
         off = np.zeros(n_in)
-        ff = self.feedforward.compute(inp.position_eci_m, inp.velocity_eci_mps)
+        ff = self.feedforward.compute(inp.position_eci_m, inp.velocity_eci_mps, inp.time_s)
         if self.use_feedforward:
             off[2], off[3:] = ff.mtq_z_am2, ff.current_a
         est = inp.modal_estimate or estimate_toward(

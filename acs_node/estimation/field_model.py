@@ -30,11 +30,14 @@ MU0 = 4.0e-7 * math.pi
 
 class OnboardFieldModel(Protocol):
     axial_dipole_a_m2: float
+    aligned_dipole: bool  # the field is the axial dipole of axial_dipole_a_m2 exactly
 
     def field_eci(self, r_eci: ArrayLike, t_s: float = 0.0) -> FloatArray: ...
 
 
 class DipoleFieldModel:
+    aligned_dipole = True
+
     def __init__(self, dipole_moment_a_m2: float = 7.72e22, sign: str = "thesis", mu0: float = MU0) -> None:
         if sign not in SIGNS:
             raise ValueError(f"field sign must be one of {', '.join(SIGNS)}, got {sign!r}")

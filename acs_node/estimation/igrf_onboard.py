@@ -54,6 +54,8 @@ def igrf_coefficients(epoch_utc: str, max_degree: int) -> tuple[FloatArray, Floa
 
 
 class IgrfOnboard:
+    aligned_dipole = False
+
     def __init__(self, epoch_utc: str, max_degree: int = 13) -> None:
         if not 1 <= max_degree <= 13:
             raise ValueError(f"on-board IGRF degree must be 1..13, got {max_degree}")

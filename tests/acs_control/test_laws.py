@@ -35,6 +35,33 @@ def test_feedforward_sign_follows_dipole_sign() -> None:
         EarthPointingFeedForward(m, axial_dipole_a_m2=float("nan"))
 
 
+@pytest.mark.parametrize("inc_deg", [0.0, 10.0, 99.5])
+def test_field_following_feedforward_is_5_9_for_the_aligned_dipole(inc_deg: float) -> None:
+    """m_z = n_o w_s I_S / (-B . h) with the dipole model as the field equals (5-9)/(5-10) anywhere on
+    the orbit (B . h = -s_E B0 cos i is constant for the aligned dipole), both signs."""
+    from acs_node.estimation.field_model import DipoleFieldModel
+
+    m = MembraneModel.from_yaml()
+    i = np.radians(inc_deg)
+    for sign, m_z in (("thesis", 7.72e22), ("physical", -7.72e22)):
+        dipole = DipoleFieldModel(7.72e22, sign)
+        closed = EarthPointingFeedForward(m, axial_dipole_a_m2=m_z, loop_share=0.875)
+        general = EarthPointingFeedForward(
+            m, axial_dipole_a_m2=m_z, loop_share=0.875, field_eci=dipole.field_eci
+        )
+        r0, v0 = circular_orbit(inc_deg)
+        for u in np.linspace(0.0, 2.0 * np.pi, 7):  # along the orbit: rotate (r0, v0) about the normal
+            c, s_ = np.cos(u), np.sin(u)
+            r = c * r0 + s_ * np.linalg.norm(r0) * np.array([0.0, np.cos(i), np.sin(i)])
+            v = c * v0 - s_ * np.linalg.norm(v0) * np.array([1.0, 0.0, 0.0])
+            a, b = closed.compute(r, v), general.compute(r, v, 100.0)
+            if abs(np.cos(i)) > 0.05:
+                assert b.mtq_z_am2 == pytest.approx(a.mtq_z_am2, rel=1e-12)
+                assert b.current_a == pytest.approx(a.current_a, rel=1e-12)
+            else:  # both floored at |cos i| = 0.05 of the field
+                assert np.sign(b.mtq_z_am2) == np.sign(a.mtq_z_am2)
+
+
 @pytest.mark.parametrize("strategy", ["resolve", "scale"])
 def test_allocation_respects_limits(strategy: str) -> None:
     rng = np.random.default_rng(1)
