@@ -167,9 +167,8 @@ def _check_semantics(data: Mapping[str, Any], plant: dict[str, Any], nodes: Mapp
 
 
 def _check_environment(data: Mapping[str, Any]) -> None:
-    """The truth world the plant can run: IGRF's validity window, the stand-in's dipole worlds."""
+    """The truth world the plant can run: IGRF's validity window."""
     from sim_node.environment.igrf_field import check_validity
-    from sim_node.standin_plant import check_environment
 
     env = data["environment"]
     try:
@@ -177,11 +176,6 @@ def _check_environment(data: Mapping[str, Any]) -> None:
             check_validity(str(env["epoch_utc"]), float(data["duration_s"]))
     except ValueError as e:
         raise ScenarioError(f"environment.epoch_utc: {e}") from e
-    if data["plant_model"] == "standin":
-        try:
-            check_environment(env)
-        except ValueError as e:
-            raise ScenarioError(str(e)) from e
 
 
 def parse_set(assignment: str) -> tuple[str, Any]:

@@ -16,6 +16,8 @@ import numpy as np
 from membrane_sil import membrane_layout
 from membrane_sil import quaternion as Q
 from membrane_sil.vec3 import cross as cross3
+from sim_node.environment.constants import GM_EARTH_M3PS2, WGS84_EQUATORIAL_RADIUS_M
+from sim_node.environment.truth_environment import EnvironmentSpec, TruthEnvironment
 from sim_node.plant_interface import ActuatorInput, FloatArray, PlantStateError, PlantTruth
 
 MU0_OVER_4PI = 1e-7
@@ -42,7 +44,13 @@ def orbit_to_eci(inclination_rad: float, raan_rad: float) -> FloatArray:
 
 
 class StandinPlant:
-    def __init__(self, params: dict[str, Any], orbit: dict[str, Any], initial: dict[str, Any]) -> None:
+    def __init__(
+        self,
+        params: dict[str, Any],
+        orbit: dict[str, Any],
+        initial: dict[str, Any],
+        environment: EnvironmentSpec | None = None,
+    ) -> None:
         self._p = params
         self._inertia = np.asarray(params["hub_inertia_kgm2"], dtype=float)
         self._loop_area = np.asarray(params["loop_area_m2"], dtype=float)
@@ -54,6 +62,10 @@ class StandinPlant:
         self._orbit_axes = orbit_to_eci(
             math.radians(orbit["inclination_deg"]), math.radians(orbit["raan_deg"])
         )
+        self._env: TruthEnvironment | None = None
+        if environment is not None and environment.tabulated:
+            r0, v0 = self._circular_orbit(0.0)
+            self._env = TruthEnvironment(environment, None, self._circular_orbit, r0, v0)
         # Base attitude (orbit plane: z on the orbit normal; LVLH in the thesis's order: x on the orbit
         # normal, z to nadir, turning at orbit rate), then a rigid tilt about the base x axis.
         tilt = Q.from_axis_angle([1.0, 0.0, 0.0], math.radians(initial["tilt_deg"]))
@@ -98,6 +110,21 @@ class StandinPlant:
         return len(self._rest)
 
     def _orbit(self, t: float) -> tuple[FloatArray, FloatArray]:
+        if self._env is not None and self._env.j2 is not None:
+            return self._env.reference_orbit(t)
+        return self._circular_orbit(t)
+
+    def _field_eci(self, t: float, r: FloatArray) -> FloatArray:
+        """The truth field at the CM: the dipole, or IGRF linear in time over its grid interval."""
+        if self._env is None or self._env.igrf is None:
+            return dipole_field_eci(r, float(self._p["earth_dipole_am2"]), self._sign)
+        env = self._env
+        k = env.grid_index(t)
+        s = (t - k * env.step_s) / env.step_s
+        out: FloatArray = (1.0 - s) * env.field_at_grid(k) + s * env.field_at_grid(k + 1)
+        return out
+
+    def _circular_orbit(self, t: float) -> tuple[FloatArray, FloatArray]:
         u = self._mean_motion * t + self._phase0
         r_o = self._radius * np.array([math.cos(u), math.sin(u), 0.0])
         v_o = self._radius * self._mean_motion * np.array([-math.sin(u), math.cos(u), 0.0])
@@ -105,7 +132,7 @@ class StandinPlant:
 
     def _torque(self, t: float, q: FloatArray, cmd: ActuatorInput) -> FloatArray:
         r, _ = self._orbit(t)
-        b_body = Q.rotate_inverse(q, dipole_field_eci(r, float(self._p["earth_dipole_am2"]), self._sign))
+        b_body = Q.rotate_inverse(q, self._field_eci(t, r))
         m_total = cmd.mtq_dipole_body + np.array([0.0, 0.0, float(cmd.loop_currents @ self._loop_area)])
         r_body = Q.rotate_inverse(q, r)
         rn = float(np.linalg.norm(r_body))
@@ -140,7 +167,7 @@ class StandinPlant:
 
     def truth(self) -> PlantTruth:
         r, v = self._orbit(self._t)
-        b = dipole_field_eci(r, float(self._p["earth_dipole_am2"]), self._sign)
+        b = self._field_eci(self._t, r)
         energy = 0.5 * float(self._w @ (self._inertia * self._w))
         return PlantTruth(
             time_s=self._t,
@@ -155,34 +182,19 @@ class StandinPlant:
         )
 
 
-STANDIN_FIELD_SIGNS = {"dipole_thesis": "thesis", "dipole": "physical"}
-
-
 def create(
     params: dict[str, Any],
     orbit: dict[str, Any],
     initial: dict[str, Any],
     environment: dict[str, Any] | None = None,
 ) -> StandinPlant:
-    """The stand-in runs in the dipole worlds on a Kepler orbit (`check_environment`)."""
+    """`environment`: the scenario's truth world (docs/environment.md), as the membrane plant's."""
+    spec = None
     if environment is not None:
-        check_environment(environment)
-        params = dict(params) | {
-            "dipole_sign": STANDIN_FIELD_SIGNS[environment.get("field_model", "dipole_thesis")]
-        }
-    return StandinPlant(params, orbit, initial)
+        from sim_node.plant.membrane_plant import environment_spec
 
-
-def check_environment(environment: dict[str, Any]) -> None:
-    """ValueError naming the key when the stand-in cannot run the scenario's truth world."""
-    field_model = environment.get("field_model", "dipole_thesis")
-    if field_model not in STANDIN_FIELD_SIGNS:
-        raise ValueError(
-            f"environment.field_model {field_model!r}: plant_model standin has the dipole fields only "
-            f"({', '.join(STANDIN_FIELD_SIGNS)}); use plant_model membrane"
-        )
-    if environment.get("orbit_model", "kepler") != "kepler":
-        raise ValueError(
-            f"environment.orbit_model {environment.get('orbit_model')!r}: plant_model standin has the "
-            "Kepler orbit only; use plant_model membrane"
-        )
+        spec = environment_spec(environment)
+        params = dict(params) | {"dipole_sign": spec.dipole_sign}
+        if spec.orbit_model == "j2":  # EGM2008 GM, altitude above the WGS-84 equator (constants.py)
+            params |= {"mu_earth_m3ps2": GM_EARTH_M3PS2, "earth_radius_m": WGS84_EQUATORIAL_RADIUS_M}
+    return StandinPlant(params, orbit, initial, spec)

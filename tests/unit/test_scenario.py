@@ -106,14 +106,6 @@ def test_set_overrides_with_types() -> None:
             "environment.epoch_utc: epoch 2031-01-01T00:00:00 + 4000 s is outside IGRF-14's validity",
         ),
         (
-            ["environment.field_model=igrf", "plant_model=standin"],
-            "environment.field_model 'igrf': plant_model standin",
-        ),
-        (
-            ["environment.orbit_model=j2", "plant_model=standin"],
-            "environment.orbit_model 'j2': plant_model standin",
-        ),
-        (
             ["plant.field.dipole_sign=physical"],
             "'plant.field.dipole_sign' is set by the scenario's environment.field_model",
         ),

@@ -53,3 +53,23 @@ def test_deterministic() -> None:
         a.advance(0.1, cmd)
         b.advance(0.1, cmd)
     np.testing.assert_array_equal(a.truth().hub_attitude_eci, b.truth().hub_attitude_eci)
+
+
+def test_standin_in_the_realistic_world() -> None:
+    """igrf + j2: the stand-in rides the propagated J2 orbit and feels IGRF at its grid times."""
+    scn = load_scenario(
+        ROOT / "scenarios" / "maneuver_10deg.yaml",
+        ["plant_model=standin", "environment.field_model=igrf", "environment.orbit_model=j2"],
+    )
+    p = make_plant(
+        "standin", dict(scn.plant_params), scn.data["orbit"], scn.data["initial"], scn.data["environment"]
+    )
+    p.advance(0.3, OFF)
+    t = p.truth()
+    env = p._env
+    assert env is not None and env.j2 is not None and env.igrf is not None
+    r, _ = env.j2.state_at_grid(3)
+    np.testing.assert_allclose(t.position_eci, r, rtol=0, atol=1e-6)
+    assert abs(float(np.linalg.norm(r)) - (6378137.0 + 1e6)) < 50.0  # osculating start: radius barely moved
+    np.testing.assert_allclose(t.magnetic_field_eci, env.field_at_grid(3), rtol=1e-12, atol=0)
+    assert t.magnetic_field_eci[2] > 0  # IGRF: northward near the equator, opposite to the thesis dipole
