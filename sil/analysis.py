@@ -284,6 +284,13 @@ def euler_312_orbit_deg(data: RunData) -> FloatArray:
     return np.degrees(out)
 
 
+def _estimate_rows(data: RunData) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """(truth row of each estimate, the valid estimates stamped at a truth sample)."""
+    idx = np.clip(np.searchsorted(data.truth_t, data.estimate_t), 0, len(data.truth_t) - 1)
+    same = np.abs(data.truth_t[idx] - data.estimate_t) < 1e-9
+    return idx, np.nonzero(same & data.estimate_valid)[0]
+
+
 def estimator_error(data: RunData) -> tuple[FloatArray, FloatArray, FloatArray]:
     """(times, attitude error rotation vectors in body axes rad (E, 3), 1-sigma (E, 3)) at estimate stamps.
 
@@ -291,9 +298,7 @@ def estimator_error(data: RunData) -> tuple[FloatArray, FloatArray, FloatArray]:
     """
     if len(data.estimate_t) == 0:
         return np.zeros(0), np.zeros((0, 3)), np.zeros((0, 3))
-    idx = np.clip(np.searchsorted(data.truth_t, data.estimate_t), 0, len(data.truth_t) - 1)
-    same = np.abs(data.truth_t[idx] - data.estimate_t) < 1e-9
-    keep = np.nonzero(same & data.estimate_valid)[0]
+    idx, keep = _estimate_rows(data)
     px, py, pz, pw = data.hub_attitude_eci[idx[keep]].T
     px, py, pz = -px, -py, -pz  # conjugate
     qx, qy, qz, qw = data.estimate_q[keep].T
@@ -316,6 +321,27 @@ def estimator_error(data: RunData) -> tuple[FloatArray, FloatArray, FloatArray]:
     variances = np.diagonal(data.estimate_cov[keep], axis1=1, axis2=2)[:, :3]
     sig = np.sqrt(np.clip(variances, 0.0, None))
     return data.estimate_t[keep], err.reshape(-1, 3), sig.reshape(-1, 3)
+
+
+NEES_SETTLE_S = 100.0  # [choice] the filter's initial transient (bias prior 2e-4 rad/s, converged by ~100 s)
+
+
+def estimator_attitude_nees(data: RunData, start_s: float = NEES_SETTLE_S) -> tuple[FloatArray, FloatArray]:
+    """(times, attitude NEES) at the valid estimate stamps from `start_s` on: e_kᵀ P_k⁻¹ e_k with e_k the
+    estimate's error against the hub's TRUE attitude (no tracker-frame correction) and P_k the published
+    3×3 attitude block, which includes the tracker alignment's consider covariance (docs/estimator.md).
+
+    Consistency: chi2(3) per sample. Samples of one run share one alignment residual (a constant per
+    vehicle), so a run's time mean is about one chi2(3)-like draw: judge it over seeds.
+    """
+    t, err, _ = estimator_error(data)
+    if len(t) == 0:
+        return np.zeros(0), np.zeros(0)
+    cov = data.estimate_cov[_estimate_rows(data)[1]][:, :3, :3]  # the rows estimator_error returned
+    sel = t >= start_s
+    e = err[sel]
+    x = np.einsum("ni,ni->n", e, np.linalg.solve(cov[sel], e[:, :, None])[:, :, 0])
+    return t[sel], x
 
 
 def convergence_time_s(t: FloatArray, err_deg: FloatArray, threshold_deg: float) -> float | None:
@@ -341,6 +367,7 @@ def metrics(
     if data.currents_applied.size:
         saturated |= np.max(np.abs(data.currents_applied), axis=1) >= current_limit_a * (1.0 - 1e-9)
     changes = int(np.count_nonzero(np.diff(data.mode))) if len(data.mode) else 0
+    _, nees = estimator_attitude_nees(data)
     return {
         "pointing_error_final_deg": float(err[-1]) if has_target[-1] else None,
         "pointing_error_max_deg": float(np.nanmax(err)) if has_target.any() else None,
@@ -352,4 +379,7 @@ def metrics(
         "mode_changes": changes,
         "spin_rate_final_radps": float(data.hub_rate_body[-1, 2]),
         "transverse_rate_final_radps": float(np.linalg.norm(data.hub_rate_body[-1, :2])),
+        # against hub truth, published covariance, valid estimates from NEES_SETTLE_S on (None if none)
+        "estimator_attitude_nees_mean": float(nees.mean()) if len(nees) else None,
+        "estimator_attitude_nees_samples": len(nees),
     }

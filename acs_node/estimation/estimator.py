@@ -6,6 +6,11 @@
     est.magnetometer(t_ns, b_body);  est.gps(t_ns, r_eci, v_eci, fix);  est.sun_sensor(t_ns, d, valid)
     est.valid, est.attitude_eci, est.rate_body, est.gyro_bias, est.covariance, est.last_nis, ...
 
+**Frames of the outputs.** The filter estimates the star tracker's frame (the only attitude reference);
+the tracker-to-body alignment residual δ (`star_tracker_alignment_sigma_rad`, constant, unobservable) is
+not estimated but considered: `covariance` (published) = `tracker_frame_covariance` + G σ_a² I Gᵀ.
+Internal decisions (gates, NIS monitors, magnetometer calibration) use the filter's own covariance.
+
 **Late measurements (latency).** Measurements carry their measurement stamp and arrive up to the sensor
 latency later (star tracker 0.25 s). The façade keeps every input event of the last `history_s` seconds in
 time order, each with the filter state (q̂, b̂, P, time, held rate) from just before it. An event whose
@@ -44,7 +49,7 @@ from numpy.typing import ArrayLike, NDArray
 from acs_node.estimation.divergence import NisMonitor, chi2_quantile
 from acs_node.estimation.field_model import DipoleFieldModel
 from acs_node.estimation.mag_calibration import MagCalibration
-from acs_node.estimation.mekf import Mekf, quat_exp, quat_mul
+from acs_node.estimation.mekf import Mekf, quat_exp, quat_mul, skew
 from acs_node.estimation.orbit import OrbitKnowledge
 
 FloatArray = NDArray[np.float64]
@@ -120,6 +125,7 @@ class AttitudeEstimator:
         self._last_st_ns: int | None = None
         self.mag_sigma = float(p["magnetometer_sigma_t"])
         self.st_scale = float(p["star_tracker_sigma_scale"])
+        self.alignment_sigma = float(p["star_tracker_alignment_sigma_rad"])
         self.history_ns = round(1e9 * float(p["history_s"]))
         self.reacq_n = int(p["reacquisition_samples"])
         self.reacq_bound = chi2_quantile(float(p["reacquisition_probability"]), 3 * (self.reacq_n - 1))
@@ -189,8 +195,22 @@ class AttitudeEstimator:
 
     @property
     def covariance(self) -> FloatArray:
-        """6×6 covariance of [δθ (rad, body), effective bias error δb + u_z δk (rad/s)]."""
+        """Published 6×6 covariance of [δθ (rad, body), effective bias error (rad/s, body)] against the
+        hub's body frame: the filter's own (tracker frame) plus the consider term G Σ_a Gᵀ of the
+        unobservable tracker alignment δ ~ N(0, σ_a² I), G = [−I; [ω̂×]] (docs/estimator.md)."""
+        return self.tracker_frame_covariance + self.alignment_covariance
+
+    @property
+    def tracker_frame_covariance(self) -> FloatArray:
+        """The filter's own 6×6 covariance: errors of the tracker frame (the frame it estimates)."""
         return self.filter.effective_bias_covariance(self._rate)
+
+    @property
+    def alignment_covariance(self) -> FloatArray:
+        """G Σ_a Gᵀ: the tracker alignment δ moves the body attitude by −δ and the body-frame rate error
+        by [ω̂×] δ (the filter's bias absorbs the tracker-frame rate, R(δ)ᵀ ω = ω + ω × δ)."""
+        G = np.vstack([-np.eye(3), skew(self.rate_body)])
+        return self.alignment_sigma**2 * (G @ G.T)
 
     @property
     def full_covariance(self) -> FloatArray:

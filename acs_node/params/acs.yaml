@@ -49,6 +49,15 @@ acs_node:
       initial_attitude_sigma_floor_rad: 1.0e-04  # rad lower bound on the initial attitude 1-sigma (the first
                                              # star-tracker quaternion's claimed sigma is used above it) [choice]
       star_tracker_sigma_scale: 1.0          # multiplier on the tracker's claimed sigma (smear included) [SN]
+      star_tracker_alignment_sigma_rad: 1.0e-04  # rad 1-sigma per axis of the tracker-to-body alignment after
+                                             # calibration, a consider parameter: the filter estimates the
+                                             # tracker frame (the misalignment is unobservable with one
+                                             # attitude sensor), the published attitude/bias covariance adds
+                                             # G sigma^2 G' (docs/estimator.md) [choice, the vehicle's
+                                             # calibration spec: 20.6 arcsec, typical 10-30 arcsec alignment
+                                             # knowledge; sensors.yaml star_tracker.misalignment_std_rad is
+                                             # the same vehicle's truth side]; 0 = tracker-frame covariance.
+                                             # Moves to acs_node/params/vehicle.yaml (the flight config)
       magnetometer_sigma_t: 2.5e-07          # T 1-sigma per axis of a calibrated sample in backup [tuned, NEES of
                                              # the i = 0 noon blind spell]: 1.04e-7 noise + quantisation [SN]
                                              # plus the correlated residual after calibration (tracker-roll
