@@ -43,7 +43,10 @@ class StarTracker(Sampling):
     noise_std_rad: float = key("1-sigma cross-boresight noise (sensor x, y)", "rad", ge=0)
     noise_about_boresight_rad: float = key("1-sigma noise about the boresight", "rad", ge=0)
     boresight_body: UnitVector3 = key("boresight direction in the body frame", "")
-    misalignment_rad: SmallAngles3 = key("residual mounting error after calibration", "rad")
+    misalignment_rad: SmallAngles3 = key("residual mounting error after calibration: fixed part", "rad")
+    misalignment_std_rad: float = key(
+        "1-sigma per axis of the residual mounting error drawn from the seed at start", "rad", ge=0, le=0.01
+    )
     rate_limit_radps: float = key("capture-rate limit: no solution above it", "rad/s", gt=0)
     smear_rate_radps: float = key("star-image speed that doubles the noise variance", "rad/s", gt=0)
     mean_star_radius_rad: float = key(

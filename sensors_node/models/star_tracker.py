@@ -6,8 +6,11 @@ rotation):
 
     q_m = q_bi ⊗ exp(θ_mis) ⊗ exp(R_bs δθ_s),   δθ_s ~ N(0, diag(σ_x², σ_y², σ_z²) g(ω)²)
 
-θ_mis: the fixed residual mounting misalignment (the tracker's constant attitude bias; scale factor does
-not apply to an attitude). σ_x = σ_y = cross-boresight NEA, σ_z = about-boresight NEA.
+θ_mis: the residual mounting misalignment, constant over a run (the tracker's attitude bias; scale factor
+does not apply to an attitude): `misalignment_rad` + `misalignment_std_rad` · N(0, I₃), drawn once at
+construction from the tracker's seeded generator (same seed, same θ_mis). The flight software cannot see
+it (one attitude sensor) and carries its calibration sigma as a consider covariance (docs/estimator.md).
+σ_x = σ_y = cross-boresight NEA, σ_z = about-boresight NEA.
 
 **Smear (rate-dependent noise).** During an exposure, star images move on the focal plane at
 v = √(ω_sx² + ω_sy² + (r̄ ω_sz)²) (rad/s on the sky; r̄ = rms angular radius of the stars from the
@@ -57,7 +60,11 @@ class StarTrackerModel(SensorModel):
         self.sigma_s = np.array([cross, cross, roll])
         self.R_bs = frame_from_boresight(self.vec("boresight_body"))
         self.boresight = self.R_bs[:, 2]
-        self.q_mis = Q.from_rotation_vector(self.vec("misalignment_rad"))
+        # this vehicle's residual mounting error: fixed part + a per-run draw (drawn first, always, so
+        # the noise stream does not depend on misalignment_std_rad)
+        draw = rng.standard_normal(3)
+        self.theta_mis = self.vec("misalignment_rad") + self.num("misalignment_std_rad") * draw
+        self.q_mis = Q.from_rotation_vector(self.theta_mis)
         self.rate_limit = self.num("rate_limit_radps")
         self.v_smear = self.num("smear_rate_radps")
         self.r_star = self.num("mean_star_radius_rad")

@@ -35,8 +35,16 @@ sensors_node:
                                            # roll only at 0.1 rad/s), on the hub face AWAY from the
                                            # reflecting side: +z points to nadir in NOMINAL, so a +z
                                            # tracker would stare at the Earth (inside its Earth cone)
-      misalignment_rad: [5.0e-05, -5.0e-05, 1.0e-04]  # rad residual mounting error after calibration
-                                           # [choice: ~10, 10, 20 arcsec]
+      misalignment_rad: [0.0, 0.0, 0.0]    # rad fixed part of the residual mounting error after calibration
+                                           # [choice: 0, the calibration is unbiased; a fixed value here is
+                                           # a vehicle whose residual is known to the test, not to the FSW]
+      misalignment_std_rad: 1.0e-04        # rad 1-sigma per axis of the residual mounting error, drawn once
+                                           # per run from the seed (this vehicle's alignment after ground
+                                           # calibration + launch shift + thermo-elastic) [choice: 20.6
+                                           # arcsec, typical star-tracker-to-body alignment knowledge of
+                                           # 10-30 arcsec; the scale of the former fixed (5, -5, 10)e-5];
+                                           # the FSW states the same sigma (acs.yaml estimator.
+                                           # star_tracker_alignment_sigma_rad, docs/estimator.md)
       rate_limit_radps: 0.17453292519943295  # rad/s = 10 deg/s capture-rate limit [S2E]
       smear_rate_radps: 4.77e-03           # rad/s star-image speed doubling the noise variance [choice]:
                                            # PSF 2 px x 49 arcsec/px (14 deg / 1024 px) / 0.1 s exposure

@@ -89,8 +89,20 @@ def test_star_tracker_noise_and_misalignment(params: dict) -> None:
     e = _rotvec_errors(out, q)
     sig = np.array([p["noise_std_rad"], p["noise_std_rad"], p["noise_about_boresight_rad"]])
     assert np.all(np.abs(e.std(axis=0) / sig - 1.0) < 0.05), e.std(axis=0) / sig
-    assert np.all(np.abs(e.mean(axis=0) - np.asarray(p["misalignment_rad"])) < 3 * sig / math.sqrt(len(e)))
+    assert np.all(np.abs(e.mean(axis=0) - st.theta_mis) < 3 * sig / math.sqrt(len(e)))
     assert np.allclose(out[0].value["sigma"], sig)
+
+
+def test_star_tracker_misalignment_drawn_from_the_seed(params: dict) -> None:
+    """The residual mounting error: fixed part + misalignment_std_rad · N(0, I), one draw per generator."""
+    p = dict(params["star_tracker"], misalignment_rad=[1e-4, 0.0, -1e-4], misalignment_std_rad=1e-4)
+    a, b = StarTrackerModel(p, rng(1)), StarTrackerModel(p, rng(1))
+    assert np.array_equal(a.theta_mis, b.theta_mis)  # same seed, same vehicle
+    draws = np.array([StarTrackerModel(p, rng(s)).theta_mis for s in range(400)]) - [1e-4, 0.0, -1e-4]
+    assert np.all(np.abs(draws.mean(axis=0)) < 3e-4 / math.sqrt(400))
+    assert np.all(np.abs(draws.std(axis=0) / 1e-4 - 1.0) < 0.15)
+    fixed = StarTrackerModel(dict(p, misalignment_std_rad=0.0), rng(1))
+    assert np.array_equal(fixed.theta_mis, [1e-4, 0.0, -1e-4])
 
 
 def test_star_tracker_smear_grows_noise(params: dict) -> None:
