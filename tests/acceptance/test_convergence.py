@@ -106,3 +106,10 @@ def test_maneuver_from_10deg_converges(tmp_path: Path, ros_domain: int) -> None:
     # the hold acts beyond the band and then settles just outside it (measured 0.1051 rad/s, band 5e-3)
     assert abs(s["spin_rate_final_radps"] - spin) < 1.2 * band
     assert s["lockstep_misses"] == 0 and s["fdir_events"] == 0
+    # attitude NEES against hub truth (published covariance, alignment considered) over the maneuver: one
+    # run is one vehicle, one alignment draw, so its time mean is at most as variable as one chi2(3)
+    # sample (two-sided 95 %; the ensemble check is test_estimator_nees.py)
+    from scipy.stats import chi2
+
+    print(f"attitude NEES against hub truth over the maneuver: {s['estimator_attitude_nees_mean']:.2f}")
+    assert chi2.ppf(0.025, 3) <= s["estimator_attitude_nees_mean"] <= chi2.ppf(0.975, 3)

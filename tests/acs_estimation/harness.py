@@ -1,11 +1,17 @@
 """Closed-loop-free estimator runs: stand-in rigid spinner truth -> real SensorSuite -> AttitudeEstimator.
 
-Truth reference for the errors. The filter can only see the star tracker's frame: its constant mounting
-misalignment q_mis (10-20 arcsec, sensors.yaml) is a calibration item, unobservable without a second
-attitude reference. So NEES uses q_ref = q_true ⊗ q_mis, and the "true bias" is the gyro's effective bias
-in that frame, E[u] − R(q_mis)ᵀ ω = (I+S)C(θ) ω + b0 + b_rw + b_flicker − R(q_mis)ᵀ ω (the triad
-misalignment and scale factor times the constant spin rate act as a bias). The raw error against
-q_true (misalignment included) is recorded too.
+Two truth references for the errors (docs/estimator.md, tracker alignment):
+
+* hub truth (`Run.err_body`, `Run.P_pub`): what the flight software publishes, q̂ against the hub's true
+  attitude and the effective gyro bias against the body-frame one, E[u] − ω = (I+S)C(θ) ω + b0 + b_rw +
+  b_flicker − ω, scored with the published covariance (`est.covariance`: the filter's own plus the
+  consider covariance of the tracker alignment). The tracker's mounting residual δ is drawn per seed
+  (sensors.yaml misalignment_std_rad), so only an ensemble over seeds tests this one.
+* tracker frame (`Run.err`, `Run.P`): the frame the filter estimates, q_ref = q_true ⊗ q_mis and the bias
+  E[u] − R(q_mis)ᵀ ω, scored with the filter's own covariance (`est.tracker_frame_covariance`): the
+  filter's internal consistency, errors correlated over seconds only (single-seed tests).
+
+The raw angle to q_true is recorded too.
 """
 
 from __future__ import annotations
@@ -172,7 +178,9 @@ class Run:
 
     t: list[float] = field(default_factory=list)
     valid: list[bool] = field(default_factory=list)
-    err: list[np.ndarray] = field(default_factory=list)  # 6: attitude (rad, body) vs q_ref, bias
+    err: list[np.ndarray] = field(default_factory=list)  # 6: attitude (rad, body) vs q_ref, bias (tracker)
+    err_body: list[np.ndarray] = field(default_factory=list)  # 6: vs hub truth, body-frame bias
+    P_pub: list[np.ndarray] = field(default_factory=list)  # published covariance (alignment considered)
     err_raw: list[float] = field(default_factory=list)  # rad, angle to q_true
     P: list[np.ndarray] = field(default_factory=list)
     st_valid: list[bool] = field(default_factory=list)
@@ -182,7 +190,12 @@ class Run:
     suite: SensorSuite | None = None
 
     def arrays(self) -> tuple[np.ndarray, ...]:
+        """t, valid, tracker-frame error, filter covariance."""
         return np.array(self.t), np.array(self.valid), np.array(self.err), np.array(self.P)
+
+    def body_arrays(self) -> tuple[np.ndarray, ...]:
+        """t, valid, error against hub truth, published covariance."""
+        return np.array(self.t), np.array(self.valid), np.array(self.err_body), np.array(self.P_pub)
 
 
 def run(
@@ -267,14 +280,19 @@ def run(
         ):
             out.fdir_events.append((k * STEP_S, ev))
         w = tr.hub_angular_velocity_body
-        b_true = gyro.lin.matrix @ w + gyro.b0 + gyro.b_rw + gyro.flicker.state.sum(axis=0) - R_mis.T @ w
+        u_mean = gyro.lin.matrix @ w + gyro.b0 + gyro.b_rw + gyro.flicker.state.sum(axis=0)
         q_ref = quat_mul(tr.hub_attitude_eci, q_mis)
         qe = est.attitude_eci
+        b_hat = est.gyro_bias
         out.t.append(k * STEP_S)
         out.valid.append(est.valid)
-        out.err.append(np.concatenate([quat_log(quat_mul(conj(qe), q_ref)), b_true - est.gyro_bias]))
+        out.err.append(np.concatenate([quat_log(quat_mul(conj(qe), q_ref)), u_mean - R_mis.T @ w - b_hat]))
+        out.err_body.append(
+            np.concatenate([quat_log(quat_mul(conj(qe), tr.hub_attitude_eci)), u_mean - w - b_hat])
+        )
         out.err_raw.append(Q.angle_between(qe, tr.hub_attitude_eci))
-        out.P.append(est.covariance)
+        out.P.append(est.tracker_frame_covariance)
+        out.P_pub.append(est.covariance)
         out.st_valid.append(suite.models["star_tracker"].ok_since_ns is not None)
         plant.advance(STEP_S, OFF)
     return out

@@ -2,7 +2,9 @@
 
 Time-averaged NEES/NIS (Bar-Shalom): the mean over N samples of a chi2(d) quantity is tested against the
 two-sided 95 % bounds chi2(N d)/N. NEES is sampled every 10 s (the attitude/bias error is correlated over
-several seconds: consecutive 0.1 s samples are not independent) and averaged over three seeds.
+several seconds: consecutive 0.1 s samples are not independent) and averaged over three seeds. NEES here
+is the filter's own: tracker frame, filter covariance (harness.py); against hub truth with the published
+covariance: test_alignment_consider.py (an ensemble of seeds, the alignment being one draw per run).
 """
 
 from __future__ import annotations
@@ -48,9 +50,7 @@ def test_nees_6dof_inside_95pct(runs) -> None:
     x = np.concatenate(vals)
     lo, hi = bounds(len(x), 6)
     print(f"NEES6 mean {x.mean():.2f} over {len(x)} samples, 95% bounds [{lo:.2f}, {hi:.2f}]")
-    # upper bound strict (optimism is the failure that matters); the filter is tuned slightly conservative
-    # (sigma_u covers the flicker floor): measured 5.2 against the 5.31 lower bound, so 0.7 dof is asserted
-    assert 0.7 * 6 <= x.mean() <= hi
+    assert lo <= x.mean() <= hi
 
 
 @pytest.mark.parametrize("kind", ["star_tracker"])
@@ -72,8 +72,10 @@ def test_attitude_within_3_sigma_of_star_tracker(runs) -> None:
         rms = np.sqrt((e[:, 0:3] ** 2).mean(axis=0))
         print(f"attitude error rms {rms / ARCSEC} max {worst / ARCSEC} arcsec; ST 1 sigma {sig / ARCSEC}")
         assert np.all(worst < 3.0 * sig)
+        # against hub truth: the tracker-frame error plus this vehicle's alignment residual (drawn)
         raw = np.array(r.err_raw)[np.array(r.t) >= 100.0]
-        assert raw.max() < 3.0 * sig[0] + 30 * ARCSEC  # misalignment (25") included
+        delta = float(np.linalg.norm(r.suite.models["star_tracker"].theta_mis))
+        assert raw.max() <= np.linalg.norm(e[:, 0:3], axis=1).max() + delta + 1e-9
 
 
 def test_gyro_bias_converges(runs) -> None:

@@ -60,14 +60,14 @@ def test_blind_spell_ridden_through_consistently(noon) -> None:
     )
     assert x.max() < chi2.ppf(0.999, 3)
     # time average: samples every 100 s (~ the error's correlation time over the outage, N ~ 10) against
-    # the 97.5 % bound chi2(3N)/N
+    # the two-sided 95 % bounds chi2(3N)/N
     xs = x[::1000]
-    hi = chi2.ppf(0.975, 3 * len(xs)) / len(xs)
+    lo, hi = chi2.ppf(0.025, 3 * len(xs)) / len(xs), chi2.ppf(0.975, 3 * len(xs)) / len(xs)
     print(
-        f"backup NEES3 mean {xs.mean():.2f} (N={len(xs)}, 95% upper {hi:.2f}); "
+        f"backup NEES3 mean {xs.mean():.2f} (N={len(xs)}, 95% [{lo:.2f}, {hi:.2f}]); "
         f"mean every 1 s {x[::10].mean():.2f}"
     )
-    assert xs.mean() < hi
+    assert lo <= xs.mean() <= hi
     assert err.max() < 600.0 * ARCSEC  # was 930 arcsec
 
 

@@ -5,15 +5,33 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from scipy.stats import chi2
 
-from tests.acs_estimation.harness import nees, run
+from tests.acs_estimation.harness import Run, nees, run
 
 ARCSEC = math.pi / 180.0 / 3600.0
 
 
-def test_600s_star_tracker_outage() -> None:
-    r = run(1250.0, faults=[{"t": 300.0, "sensor": "star_tracker", "fault": "off", "duration_s": 600.0}])
+@pytest.fixture(scope="module")
+def outage() -> Run:
+    return run(1250.0, faults=[{"t": 300.0, "sensor": "star_tracker", "fault": "off", "duration_s": 600.0}])
+
+
+def _outage_stats(r: Run) -> tuple[np.ndarray, np.ndarray]:
+    """Attitude NEES (3 dof, tracker frame, every 10 s) and magnetometer NIS over the outage."""
+    t, _v, e, P = r.arrays()
+    idx = np.nonzero((t >= 310.0) & (t < 900.0))[0][::100]
+    mag = np.array([n for (tt, k, n, ok) in r.est.nis_log if k == "magnetometer" and 310e9 <= tt < 900e9])
+    return nees(e[idx], P[idx], slice(0, 3)), mag
+
+
+def _bounds(n: int) -> tuple[float, float]:
+    return round(float(chi2.ppf(0.025, 3 * n) / n), 3), round(float(chi2.ppf(0.975, 3 * n) / n), 3)
+
+
+def test_600s_star_tracker_outage(outage: Run) -> None:
+    r = outage
     t, v, e, P = r.arrays()
     assert v[t > 10].all() and r.est.reset_count == 0
     out = (t >= 310.0) & (t < 900.0)
@@ -23,16 +41,26 @@ def test_600s_star_tracker_outage() -> None:
         f"{np.sqrt(np.diag(P[out][-1])[0:3]) / ARCSEC}"
     )
     assert err.max() < 0.1 * math.pi / 180.0  # bounded: < 0.1 deg over 600 s
-    idx = np.nonzero(out)[0][::100]
-    x = nees(e[idx], P[idx], slice(0, 3))
-    hi = chi2.ppf(0.975, len(x) * 3) / len(x)
-    print(f"outage attitude NEES mean {x.mean():.2f} (N={len(x)}, 95% upper {hi:.2f})")
-    assert x.mean() < hi
-    mag = np.array([n for (tt, k, n, ok) in r.est.nis_log if k == "magnetometer" and 310e9 <= tt < 900e9])
-    print(f"outage magnetometer NIS mean {mag.mean():.3f} over {len(mag)} (3 dof; conservative sigma)")
-    assert len(mag) > 5000 and mag.mean() < chi2.ppf(0.975, 3 * len(mag)) / len(mag)
+    x, mag = _outage_stats(r)
+    print(f"outage attitude NEES mean {x.mean():.2f} (N={len(x)}, 95% {_bounds(len(x))})")
+    print(f"outage magnetometer NIS mean {mag.mean():.3f} over {len(mag)} (3 dof; 95% {_bounds(len(mag))})")
+    assert len(mag) > 5000
+    assert x.mean() <= _bounds(len(x))[1] and mag.mean() <= _bounds(len(mag))[1]  # not optimistic
     after = t >= 1000.0
     assert np.abs(e[after, 0:2]).max() < 100 * ARCSEC and np.abs(e[after, 2]).max() < 600 * ARCSEC
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="conservative in backup (known, not tuned away): magnetometer_sigma_t 2.5e-7 T is the white "
+    "equivalent of the correlated calibration residual measured on the i = 0 noon blind spell; on this "
+    "i = 99.5 deg stand-in spinner the outage attitude NEES is 1.52 (95% lower 2.41, N = 59) and the "
+    "magnetometer NIS 0.19",
+)
+def test_600s_star_tracker_outage_not_conservative(outage: Run) -> None:
+    """The lower halves of the two-sided bounds of the outage NEES and magnetometer NIS."""
+    x, mag = _outage_stats(outage)
+    assert x.mean() >= _bounds(len(x))[0] and mag.mean() >= _bounds(len(mag))[0]
 
 
 def _corrupt(k: int, t: float, est, suite) -> None:

@@ -81,7 +81,10 @@ def test_spin_rate_change_consistent(ramp: Run) -> None:
     sig = np.sqrt(np.einsum("nii->ni", P[sel][:, 0:3, 0:3]))
     z = np.abs(e[sel, 0:3]) / sig
     st = np.array([n for (_t, k, n, ok) in r.est.nis_log if k == "star_tracker" and ok])
-    k_true = r.suite.models["gyro"].lin.matrix[:, 2] - np.eye(3)[:, 2]
+    # in the tracker frame the filter estimates: (I+S)C z - R(q_mis)^T z = M z + delta x z (the alignment
+    # adds (delta_y, -delta_x, 0), ~1e-4 here)
+    R_mis = Q.to_matrix(r.suite.models["star_tracker"].q_mis)
+    k_true = r.suite.models["gyro"].lin.matrix[:, 2] - R_mis.T[:, 2]
     print(
         f"events {list(r.est.events)}; FDIR {r.fdir_events}; max |e|/sigma {z.max(axis=0)}; "
         f"NEES3 mean {x[::100].mean():.2f} max {x.max():.1f}; tracker NIS {st.mean():.2f}; "
@@ -89,9 +92,19 @@ def test_spin_rate_change_consistent(ramp: Run) -> None:
     )
     assert v[t > 10.0].all() and r.est.reset_count == 0 and not r.fdir_events
     xs = x[::1000]  # ~100 s apart (the roll error's correlation time)
-    assert xs.mean() < chi2.ppf(0.975, 3 * len(xs)) / len(xs)
+    n = len(xs)
+    print(
+        f"NEES3 every 100 s: mean {xs.mean():.2f} (N={n}, 95% [{chi2.ppf(0.025, 3 * n) / n:.2f}, "
+        f"{chi2.ppf(0.975, 3 * n) / n:.2f}])"
+    )
+    assert chi2.ppf(0.025, 3 * n) / n <= xs.mean() <= chi2.ppf(0.975, 3 * n) / n
     assert x.max() < chi2.ppf(0.99999, 3)  # ~13500 correlated samples
-    assert 2.7 < st.mean() < 3.3
+    m = len(st)  # tracker innovations: white if the filter is consistent
+    print(
+        f"tracker NIS mean {st.mean():.3f} (N={m}, 95% [{chi2.ppf(0.025, 3 * m) / m:.3f}, "
+        f"{chi2.ppf(0.975, 3 * m) / m:.3f}])"
+    )
+    assert chi2.ppf(0.025, 3 * m) / m <= st.mean() <= chi2.ppf(0.975, 3 * m) / m
     # the spin column of the gyro error matrix is learned from the ramp (misalignment ~1e-3)
     np.testing.assert_allclose(r.est.spin_rate_coefficient, k_true, atol=2e-4)
 
