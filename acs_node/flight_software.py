@@ -102,10 +102,13 @@ class FlightSoftware:
         self.period_s = period_s
         self.modes = ModeManager()
         epoch_utc = str(params.get("epoch_utc", "2026-03-20T12:00:00"))
-        self.estimator = AttitudeEstimator(params["estimator"], epoch_utc)
-        control = control_params(params)
         # the flight configuration: what the flight software knows of the vehicle (never the plant's file)
         self.vehicle = load_vehicle(params.get("vehicle_file") or DEFAULT_VEHICLE_YAML)
+        alignment_sigma = self.vehicle["star_tracker"]["alignment_sigma_rad"]
+        self.estimator = AttitudeEstimator(
+            params["estimator"] | {"star_tracker_alignment_sigma_rad": alignment_sigma}, epoch_utc
+        )
+        control = control_params(params)
         # the linear model from the flight configuration; B0 of the feed-forward from the on-board field model
         onboard = self.estimator.field
         self.controllers = Controllers(

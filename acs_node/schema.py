@@ -57,9 +57,6 @@ class Estimator(Section):
     )
     initial_attitude_sigma_floor_rad: float = key("lower bound on the initial attitude 1-sigma", "rad", gt=0)
     star_tracker_sigma_scale: float = key("multiplier on the tracker's claimed sigma", "", gt=0)
-    star_tracker_alignment_sigma_rad: float = key(
-        "1-sigma per axis of the tracker-to-body alignment (consider covariance)", "rad", ge=0, le=0.01
-    )
     magnetometer_sigma_t: float = key(
         "1-sigma per axis of a calibrated magnetometer sample in backup", "T", gt=0
     )

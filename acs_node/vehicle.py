@@ -44,7 +44,8 @@ class MagnetometerCoupling(Section):
 class StarTracker(Section):
     alignment_rad: SmallAngles3 = key("believed residual mounting rotation, body", "rad")
     alignment_sigma_rad: Annotated[list[NonNegative], Field(min_length=3, max_length=3)] = key(
-        "stated 1-sigma of the alignment calibration per body axis (not used by the estimator)", "rad"
+        "stated 1-sigma of the alignment calibration per body axis (the estimator's consider covariance)",
+        "rad",
     )
 
 

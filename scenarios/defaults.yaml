@@ -32,9 +32,10 @@ orbit:                     # circular Keplerian orbit (thesis Table 4-1)
 environment:
   epoch_utc: "2026-03-20T12:00:00"   # UTC at sim time 0: Sun direction (sensors, eclipse)
   shadow_earth_radius_m: 6378137.0   # cylindrical shadow radius (WGS-84 equatorial)
-  field_model: dipole_thesis         # truth field: dipole_thesis (thesis eq. 3-28, m_E along +z_in) |
-                                     # dipole (physical sign) | igrf (IGRF-14; docs/environment.md)
-  orbit_model: kepler                # truth orbit: kepler (thesis, analytic circular) | j2 (numerical)
+  field_model: igrf                  # truth field: igrf (IGRF-14; docs/environment.md) | dipole (physical
+                                     # sign) | dipole_thesis (thesis eq. 3-28, m_E along +z_in: the
+                                     # thesis validation scenarios set it, with orbit_model kepler)
+  orbit_model: j2                    # truth orbit: j2 (point mass + J2, numerical) | kepler (thesis, circular)
   igrf_max_degree: 13                # IGRF truth: highest degree (13 = the full model)
 
 initial:

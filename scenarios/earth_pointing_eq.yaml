@@ -9,6 +9,9 @@ orbit:
   phase_deg: 90.0           # start at local dawn/dusk: the zenith star tracker (body -z) sees the Sun near
                             # local noon (30 deg cone) and could not make its first fix at phase 0 (docs/sensors.md)
   inclination_deg: 0.0
+environment:                # the thesis world (docs/environment.md): its aligned dipole, m_E along +z_in,
+  field_model: dipole_thesis  # and its circular Kepler orbit; no knowledge errors
+  orbit_model: kepler
 initial:
   base_attitude: lvlh
   tilt_deg: 0.0
@@ -20,3 +23,6 @@ ground:
 sensors:
   gps:
     power_on_s: -60.0         # steady operations: the receiver has tracked since before t = 0 (fix at t = 0)
+acs:
+  estimator:
+    field_model: dipole_thesis   # the flight software knows the thesis world

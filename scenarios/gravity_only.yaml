@@ -4,9 +4,14 @@ name: gravity_only
 description: Free spin under gravity and the field with actuators off, 10 deg tilt, i = 99.5 deg.
 duration_s: 600.0
 seed: 1
+environment:                # the thesis world (docs/environment.md): its aligned dipole, m_E along +z_in,
+  field_model: dipole_thesis  # and its circular Kepler orbit; no knowledge errors
+  orbit_model: kepler
 initial:
   tilt_deg: 10.0
 acs:
+  estimator:
+    field_model: dipole_thesis   # the flight software knows the thesis world
   open_loop:
     enabled: true
     mtq_dipole_am2: [0.0, 0.0, 0.0]

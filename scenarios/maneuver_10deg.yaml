@@ -9,6 +9,9 @@ duration_s: 4000.0
 seed: 1
 orbit:
   inclination_deg: 99.5
+environment:                # the thesis world (docs/environment.md): its aligned dipole, m_E along +z_in,
+  field_model: dipole_thesis  # and its circular Kepler orbit; no knowledge errors
+  orbit_model: kepler
 initial:
   base_attitude: orbit_plane
   tilt_deg: 10.0
@@ -18,3 +21,6 @@ ground:
   timeline:
     # t = 70 s: after the GPS warm start (60 s), so the ACS has orbit knowledge for the orbit frame
     - {t: 70.0, mode: MANEUVER, target: {frame: orbit, direction: [0.0, 0.0, 1.0]}}
+acs:
+  estimator:
+    field_model: dipole_thesis   # the flight software knows the thesis world

@@ -1,7 +1,7 @@
 # maneuver_10deg (re-point the spin axis from a 10 deg tilt to the orbit normal, sensors and filter in
 # the loop, realistic actuator limits) with a flight software that does not know the vehicle exactly:
-# the plant keeps the thesis truth, the flight software's configuration (acs_node/params/vehicle.yaml)
-# gets the knowledge errors below. Each value: its source, or [choice] and the reason; the sources in
+# the truth is the realistic world (IGRF-14, J2: the scenario defaults), the flight software flies on
+# its on-board IGRF and its configuration (acs_node/params/vehicle.yaml) gets the knowledge errors below. Each value: its source, or [choice] and the reason; the sources in
 # full are in docs/flight_configuration.md ("Realistic errors").
 name: maneuver_10deg_realistic
 description: MANEUVER from a 10 deg spin-axis tilt to the orbit normal with realistic knowledge errors.

@@ -5,9 +5,14 @@ name: thesis_em_case2
 description: Thesis Table 4-5 case 2, open loop through the whole graph.
 duration_s: 3000.0
 seed: 1
+environment:                # the thesis world (docs/environment.md): its aligned dipole, m_E along +z_in,
+  field_model: dipole_thesis  # and its circular Kepler orbit; no knowledge errors
+  orbit_model: kepler
 initial:
   tilt_deg: 10.0
 acs:
+  estimator:
+    field_model: dipole_thesis   # the flight software knows the thesis world
   limits:
     mtq_dipole_am2: 10000.0
     loop_current_a: 100.0

@@ -7,10 +7,15 @@ duration_s: 6301.0
 seed: 1
 orbit:
   inclination_deg: 0.0
+environment:                # the thesis world (docs/environment.md): its aligned dipole, m_E along +z_in,
+  field_model: dipole_thesis  # and its circular Kepler orbit; no knowledge errors
+  orbit_model: kepler
 initial:
   base_attitude: lvlh
   tilt_deg: 0.0
 acs:
+  estimator:
+    field_model: dipole_thesis   # the flight software knows the thesis world
   open_loop:
     enabled: true
     mtq_dipole_am2: [0.0, 0.0, 488.2]

@@ -35,6 +35,7 @@ class RunData:
     position_eci: FloatArray  # (N, 3)
     velocity_eci: FloatArray  # (N, 3)
     spin_axis_eci: FloatArray  # (N, 3)
+    magnetic_field_eci: FloatArray  # (N, 3) T, the truth field at the CM
     corner_positions_body: FloatArray  # (N, 4, 3)
     mtq_applied: FloatArray  # (N, 3)
     currents_applied: FloatArray  # (N, L)
@@ -115,6 +116,7 @@ def _load_columns(bag: str | Path) -> RunData:
         position_eci=_vectors(truth, "position_eci"),
         velocity_eci=_vectors(truth, "velocity_eci"),
         spin_axis_eci=_vectors(truth, "spin_axis_eci"),
+        magnetic_field_eci=_vectors(truth, "magnetic_field_eci"),
         corner_positions_body=truth.take("membrane_positions_body", flat).reshape(
             len(truth), len(corners), 3
         ),
@@ -182,6 +184,7 @@ def load_run_deserialising(bag: str | Path) -> RunData:
         position_eci=np.array([_v(m.position_eci) for m in truth]),
         velocity_eci=np.array([_v(m.velocity_eci) for m in truth]),
         spin_axis_eci=np.array([_v(m.spin_axis_eci) for m in truth]),
+        magnetic_field_eci=np.array([_v(m.magnetic_field_eci) for m in truth]),
         corner_positions_body=np.array(
             [np.asarray(m.membrane_positions_body).reshape(-1, 3)[corners] for m in truth]
         ),
@@ -344,6 +347,29 @@ def estimator_attitude_nees(data: RunData, start_s: float = NEES_SETTLE_S) -> tu
     return t[sel], x
 
 
+def nadir_magnetic_drift_deg(data: RunData, max_ratio: float = 20.0) -> FloatArray:
+    """The cross-track drift of a nadir-pointing spinner that no magnetic torque can prevent, deg:
+
+        drift(t) = integral_0^t n_o (B . t) / (B . h) dt'      (t along-track, h orbit normal)
+
+    The precession torque n_o H (h x s) is made by a dipole along the spin axis s = nadir through the
+    field's orbit-normal component B . h; the same dipole then also torques along h by the
+    along-track component B . t, and a correction would need the radial component at a spin-torque
+    cost B.h / B.r times larger (docs/control.md, NOMINAL in the IGRF world). For the aligned dipole
+    B.t / B.h = tan i cos u: the thesis's i = 10 deg drift. |B.t / B.h| is capped at `max_ratio`."""
+    r, v, b = data.position_eci, data.velocity_eci, data.magnetic_field_eci
+    h = np.cross(r, v)
+    h_norm = np.linalg.norm(h, axis=1)
+    h_hat = h / h_norm[:, None]
+    r_norm = np.linalg.norm(r, axis=1)
+    t_hat = np.cross(h_hat, r / r_norm[:, None])
+    ratio = np.clip(np.sum(b * t_hat, axis=1) / np.sum(b * h_hat, axis=1), -max_ratio, max_ratio)
+    rate = h_norm / r_norm**2 * ratio  # n_o B.t / B.h
+    drift = np.concatenate(([0.0], np.cumsum(0.5 * (rate[1:] + rate[:-1]) * np.diff(data.truth_t))))
+    out: FloatArray = np.degrees(drift)
+    return out
+
+
 def convergence_time_s(t: FloatArray, err_deg: FloatArray, threshold_deg: float) -> float | None:
     """First time after which the error stays below the threshold to the end (None if never)."""
     valid = ~np.isnan(err_deg)
@@ -368,6 +394,8 @@ def metrics(
         saturated |= np.max(np.abs(data.currents_applied), axis=1) >= current_limit_a * (1.0 - 1e-9)
     changes = int(np.count_nonzero(np.diff(data.mode))) if len(data.mode) else 0
     _, nees = estimator_attitude_nees(data)
+    drift = np.abs(nadir_magnetic_drift_deg(data))
+    beyond = err - drift
     return {
         "pointing_error_final_deg": float(err[-1]) if has_target[-1] else None,
         "pointing_error_max_deg": float(np.nanmax(err)) if has_target.any() else None,
@@ -382,4 +410,7 @@ def metrics(
         # against hub truth, published covariance, valid estimates from NEES_SETTLE_S on (None if none)
         "estimator_attitude_nees_mean": float(nees.mean()) if len(nees) else None,
         "estimator_attitude_nees_samples": len(nees),
+        # NOMINAL (nadir) runs: the magnetically unavoidable drift, and how far the error exceeds it
+        "nadir_magnetic_drift_max_deg": float(drift.max()),
+        "pointing_error_beyond_nadir_drift_max_deg": float(np.nanmax(beyond)) if has_target.any() else None,
     }

@@ -61,8 +61,13 @@ def default_params() -> dict[str, Any]:
     """The `estimator` block of acs_node/params/acs.yaml."""
     import yaml
 
+    from acs_node.vehicle import load_vehicle
+
     with ACS_PARAMS.open() as f:
-        return dict(yaml.safe_load(f)["acs_node"]["ros__parameters"]["estimator"])
+        params = dict(yaml.safe_load(f)["acs_node"]["ros__parameters"]["estimator"])
+    # the tracker alignment's stated calibration sigma is vehicle knowledge (acs_node/params/vehicle.yaml)
+    params["star_tracker_alignment_sigma_rad"] = load_vehicle()["star_tracker"]["alignment_sigma_rad"]
+    return params
 
 
 @dataclass
@@ -131,7 +136,8 @@ class AttitudeEstimator:
         self._last_st_ns: int | None = None
         self.mag_sigma = float(p["magnetometer_sigma_t"])
         self.st_scale = float(p["star_tracker_sigma_scale"])
-        self.alignment_sigma = float(p["star_tracker_alignment_sigma_rad"])
+        sigma_a = np.asarray(p["star_tracker_alignment_sigma_rad"], dtype=float) * np.ones(3)
+        self.alignment_variance = np.diag(sigma_a**2)  # per body axis, from the flight configuration
         self.history_ns = round(1e9 * float(p["history_s"]))
         self.reacq_n = int(p["reacquisition_samples"])
         self.reacq_bound = chi2_quantile(float(p["reacquisition_probability"]), 3 * (self.reacq_n - 1))
@@ -216,7 +222,8 @@ class AttitudeEstimator:
         """G Σ_a Gᵀ: the tracker alignment δ moves the body attitude by −δ and the body-frame rate error
         by [ω̂×] δ (the filter's bias absorbs the tracker-frame rate, R(δ)ᵀ ω = ω + ω × δ)."""
         G = np.vstack([-np.eye(3), skew(self.rate_body)])
-        return self.alignment_sigma**2 * (G @ G.T)
+        out: FloatArray = G @ self.alignment_variance @ G.T
+        return out
 
     @property
     def full_covariance(self) -> FloatArray:

@@ -47,15 +47,6 @@ acs_node:
       initial_attitude_sigma_floor_rad: 1.0e-04  # rad lower bound on the initial attitude 1-sigma (the first
                                              # star-tracker quaternion's claimed sigma is used above it) [choice]
       star_tracker_sigma_scale: 1.0          # multiplier on the tracker's claimed sigma (smear included) [SN]
-      star_tracker_alignment_sigma_rad: 1.0e-04  # rad 1-sigma per axis of the tracker-to-body alignment after
-                                             # calibration, a consider parameter: the filter estimates the
-                                             # tracker frame (the misalignment is unobservable with one
-                                             # attitude sensor), the published attitude/bias covariance adds
-                                             # G sigma^2 G' (docs/estimator.md) [choice, the vehicle's
-                                             # calibration spec: 20.6 arcsec, typical 10-30 arcsec alignment
-                                             # knowledge; sensors.yaml star_tracker.misalignment_std_rad is
-                                             # the same vehicle's truth side]; 0 = tracker-frame covariance.
-                                             # Moves to acs_node/params/vehicle.yaml (the flight config)
       magnetometer_sigma_t: 2.5e-07          # T 1-sigma per axis of a calibrated sample in backup [tuned, NEES of
                                              # the i = 0 noon blind spell]: 1.04e-7 noise + quantisation [SN]
                                              # plus the correlated residual after calibration (tracker-roll
@@ -99,9 +90,9 @@ acs_node:
                                              # star-tracker latency + one 0.1 s step, SN]
       nis_log_length: 100000                 # entries kept in nis_log (telemetry / tests)
       field_dipole_moment_a_m2: 7.72e+22     # A m^2 |m_E| [TH]
-      field_model: dipole_thesis             # on-board field model (estimation/field_model.py): dipole_thesis
-                                             # (+z_in, the thesis world) | dipole (physical sign, -z_in) | igrf
-                                             # (IGRF-14 synthesised on board from the coefficient table)
+      field_model: igrf                      # on-board field model (estimation/field_model.py): igrf (IGRF-14
+                                             # synthesised on board from the coefficient table) | dipole
+                                             # (physical sign, -z_in) | dipole_thesis (+z_in, the thesis world)
       field_igrf_max_degree: 13              # on-board IGRF: highest degree (a flight model may carry fewer)
       orbit_mu_m3ps2: 3.98199e+14            # m^3/s^2 G M_E = 6.67e-11 x 5.97e24 [TH; as sim_node standin]
       orbit_step_s: 5.0                      # s maximum RK4 step of the two-body propagation [choice]

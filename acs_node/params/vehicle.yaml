@@ -65,9 +65,12 @@ star_tracker:                   # the believed tracker-to-body mounting. The tra
                                 # one, q_m = q_bi (x) exp(alignment): the flight software uses
                                 # q_m (x) exp(alignment)^-1
   alignment_rad: [0.0, 0.0, 0.0]  # rad rotation vector, body [GC: the calibration finds no correction]
-  alignment_sigma_rad: [4.85e-5, 4.85e-5, 9.7e-5]  # rad stated 1-sigma of that calibration per body axis
-                                # [choice: 10, 10, 20 arcsec, the order of the <= 10 arcsec in-orbit
-                                # STT-IRU alignment stability of ALOS, JAXA-SP-05-025]; stated, not used
+  alignment_sigma_rad: [1.0e-4, 1.0e-4, 1.0e-4]  # rad stated 1-sigma of that calibration per body axis
+                                # [choice: 20.6 arcsec, within the typical 10-30 arcsec of tracker-to-body
+                                # alignment knowledge after ground calibration, launch shift and thermal
+                                # distortion]. The estimator's consider covariance of the unobservable
+                                # alignment (docs/estimator.md); sensors.yaml's misalignment_std_rad is
+                                # the same vehicle's truth side
                                 # by the estimator (it does not estimate the alignment)
 
 # Gyro calibration: the flight software applies none. It takes the gyro triad's rates as body rates

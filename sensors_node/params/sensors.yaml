@@ -43,8 +43,8 @@ sensors_node:
                                            # calibration + launch shift + thermo-elastic) [choice: 20.6
                                            # arcsec, typical star-tracker-to-body alignment knowledge of
                                            # 10-30 arcsec; the scale of the former fixed (5, -5, 10)e-5];
-                                           # the FSW states the same sigma (acs.yaml estimator.
-                                           # star_tracker_alignment_sigma_rad, docs/estimator.md)
+                                           # the FSW states the same sigma (acs_node/params/vehicle.yaml
+                                           # star_tracker.alignment_sigma_rad, docs/estimator.md)
       rate_limit_radps: 0.17453292519943295  # rad/s = 10 deg/s capture-rate limit [S2E]
       smear_rate_radps: 4.77e-03           # rad/s star-image speed doubling the noise variance [choice]:
                                            # PSF 2 px x 49 arcsec/px (14 deg / 1024 px) / 0.1 s exposure

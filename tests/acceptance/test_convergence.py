@@ -92,15 +92,16 @@ def test_safe_detumble_monte_carlo(tmp_path: Path) -> None:
 
 
 @pytest.mark.timeout(2400)
-def test_maneuver_from_10deg_converges(tmp_path: Path, ros_domain: int) -> None:
-    rc, output, s = sil_run(
-        tmp_path / "m", ros_domain, scenario=SCENARIOS / "maneuver_10deg.yaml", timeout=1800
-    )
+@pytest.mark.parametrize("scenario", ["maneuver_10deg_realistic", "maneuver_10deg"])
+def test_maneuver_from_10deg_converges(tmp_path: Path, ros_domain: int, scenario: str) -> None:
+    """The realistic world (IGRF-14, J2, knowledge errors; measured 0.058 deg at 4000 s, below 0.1 deg
+    from 3693 s) and the thesis world (0.086 deg, from 3892 s)."""
+    rc, output, s = sil_run(tmp_path / "m", ros_domain, scenario=SCENARIOS / f"{scenario}.yaml", timeout=1800)
     assert rc == 0, output
     assert s["pointing_error_final_deg"] < 0.1
     assert s["convergence_time_s"] is not None and s["convergence_time_s"] <= 4000.0
     assert s["corner_displacement_max_m"] < CORNER_BOUND_M
-    scn = load_scenario(SCENARIOS / "maneuver_10deg.yaml", [])
+    scn = load_scenario(SCENARIOS / f"{scenario}.yaml", [])
     band = float(scn.node_params["acs"]["control"]["maneuver"]["spin_hold_band_radps"])
     spin = float(scn.data["initial"]["spin_rate_radps"])
     # the hold acts beyond the band and then settles just outside it (measured 0.1051 rad/s, band 5e-3)
@@ -109,6 +110,10 @@ def test_maneuver_from_10deg_converges(tmp_path: Path, ros_domain: int) -> None:
     # attitude NEES against hub truth (published covariance, alignment considered) over the maneuver: one
     # run is one vehicle, one alignment draw, so its time mean is at most as variable as one chi2(3)
     # sample (two-sided 95 %; the ensemble check is test_estimator_nees.py)
+    # sample (two-sided 95 %; the ensemble check is test_estimator_nees.py). Not with knowledge errors:
+    # the realistic tracker alignment error lies beyond the flight software's stated sigma on purpose.
+    if any(np.any(np.atleast_1d(v)) for v in scn.data["knowledge"].values()):
+        return
     from scipy.stats import chi2
 
     print(f"attitude NEES against hub truth over the maneuver: {s['estimator_attitude_nees_mean']:.2f}")

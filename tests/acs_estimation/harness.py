@@ -232,7 +232,8 @@ def run(
     for name, over in (sensors or {}).items():
         sp[name] = dict(sp[name]) | over
     suite = SensorSuite(sp, seed)
-    est = AttitudeEstimator(est_params)
+    # the harness's truth is the thesis world (its aligned dipole): the estimator knows that field
+    est = AttitudeEstimator({"field_model": "dipole_thesis"} | (est_params or {}))
     fdir = Fdir(ACS_PARAMS["fdir"])
     gyro = suite.models["gyro"]
     q_mis = suite.models["star_tracker"].q_mis

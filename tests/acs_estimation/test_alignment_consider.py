@@ -33,8 +33,8 @@ def bounds(n: int, dof: int) -> tuple[float, float]:
 
 def test_published_covariance_adds_the_alignment_consider_term() -> None:
     est = AttitudeEstimator()
-    sig = float(est.params["star_tracker_alignment_sigma_rad"])
-    assert sig > 0
+    sig = float(est.params["star_tracker_alignment_sigma_rad"][0])  # vehicle.yaml's stated sigma
+    assert sig > 0 and est.params["star_tracker_alignment_sigma_rad"] == [sig] * 3
     q = np.array([0.0, 0.0, 0.0, 1.0])
     est.gyro(0, [1e-3, -2e-3, 0.1])
     est.star_tracker(0, q, True, np.array([4e-5, 4e-5, 3e-4]))

@@ -29,12 +29,30 @@ def run_data(q_list: list[np.ndarray]) -> A.RunData:
         position_eci=np.tile(r, (n, 1)),
         velocity_eci=np.tile(v, (n, 1)),
         spin_axis_eci=np.array([Q.rotate(x, [0, 0, 1]) for x in q]),
+        magnetic_field_eci=np.tile([0.0, 0.0, -2e-5], (n, 1)),
         corner_positions_body=np.zeros((n, 4, 3)),
         mtq_applied=np.zeros((n, 3)),
         currents_applied=np.zeros((n, 4)),
         reference_corners_body=np.zeros((4, 3)),
         membrane_size_m=15.0,
     )
+
+
+def test_nadir_magnetic_drift_of_the_aligned_dipole_is_tan_i_sin_u() -> None:
+    """For the aligned dipole B.t / B.h = tan i cos u, so the drift is tan i (sin u - sin u0)."""
+    inc, u0, n_o, a = math.radians(10.0), math.radians(90.0), 1.0e-3, 7.371e6
+    t = np.linspace(0.0, 2.0 * math.pi / n_o, 4001)
+    u = u0 + n_o * t
+    p, q = np.array([1.0, 0.0, 0.0]), np.array([0.0, math.cos(inc), math.sin(inc)])
+    r = a * (np.cos(u)[:, None] * p + np.sin(u)[:, None] * q)
+    v = a * n_o * (-np.sin(u)[:, None] * p + np.cos(u)[:, None] * q)
+    m = np.array([0.0, 0.0, 7.72e15])  # mu0/4pi |m_E|, thesis sign
+    rn = np.linalg.norm(r, axis=1)[:, None]
+    b = -(rn**2 * m - 3.0 * (r @ m)[:, None] * r) / rn**5
+    data = run_data([np.array([0.0, 0.0, 0.0, 1.0])] * len(t))
+    data.truth_t, data.position_eci, data.velocity_eci, data.magnetic_field_eci = t, r, v, b
+    drift = A.nadir_magnetic_drift_deg(data)
+    np.testing.assert_allclose(drift, np.degrees(math.tan(inc) * (np.sin(u) - math.sin(u0))), atol=1e-5)
 
 
 def test_euler_312_of_a_tilt_about_orbit_x() -> None:

@@ -178,18 +178,32 @@ def test_knowledge_errors_are_applied_to_the_flight_configuration_only(tmp_path:
     assert v["star_tracker"]["alignment_rad"] == [4.8e-5, -4.8e-5, 0.0]
 
 
-def test_the_realistic_scenario_carries_knowledge_errors_and_the_others_none() -> None:
+def test_the_realistic_scenarios_carry_knowledge_errors_and_the_others_none() -> None:
+    """*_realistic scenarios: every knowledge error set, the realistic world (IGRF + J2) and an on-board
+    IGRF; each differs from its thesis-world base scenario only there. Every other scenario carries no
+    knowledge error, and a thesis-world truth comes with a flight software that knows that world."""
     zero = load_scenario(DEMO).data["knowledge"]
     assert all(not any(np.atleast_1d(v)) for v in zero.values())
+    realistic = sorted((ROOT / "scenarios").glob("*_realistic.yaml"))
+    assert REALISTIC in realistic and len(realistic) >= 3
     for f in sorted((ROOT / "scenarios").glob("*.yaml")):
-        if f.name not in ("defaults.yaml", REALISTIC.name):
-            assert load_scenario(f).data["knowledge"] == zero, f.name
-    realistic = load_scenario(REALISTIC).data
-    assert all(any(np.atleast_1d(v)) for v in realistic["knowledge"].values())
-    base = load_scenario(DEMO).data
-    assert {k: v for k, v in realistic.items() if k not in ("name", "description", "knowledge")} == {
-        k: v for k, v in base.items() if k not in ("name", "description", "knowledge")
-    }
+        if f.name == "defaults.yaml":
+            continue
+        scn = load_scenario(f)
+        world = scn.data["environment"]["field_model"], scn.data["environment"]["orbit_model"]
+        onboard = scn.node_params["acs"]["estimator"]["field_model"]
+        if f in realistic:
+            assert all(any(np.atleast_1d(v)) for v in scn.data["knowledge"].values()), f.name
+            assert world == ("igrf", "j2") and onboard == "igrf", f.name
+            base = load_scenario(f.with_name(f.name.replace("_realistic", "")))
+            differ = ("name", "description", "knowledge", "environment")
+            assert {k: v for k, v in scn.data.items() if k not in differ} == {
+                k: v for k, v in base.data.items() if k not in differ
+            }, f.name
+        else:
+            assert scn.data["knowledge"] == zero, f.name
+            if world[0] == "dipole_thesis":
+                assert onboard == "dipole_thesis", f.name
 
 
 # ---------------------------------------------------------------------- bad scenario input

@@ -52,6 +52,7 @@ def _run_data(n: int) -> A.RunData:
         position_eci=np.tile([7.0e6, 0.0, 0.0], (n, 1)),
         velocity_eci=np.tile([0.0, 7.5e3, 1.0e3], (n, 1)),
         spin_axis_eci=spin,
+        magnetic_field_eci=np.tile([0.0, 0.0, -2e-5], (n, 1)),
         corner_positions_body=rng.normal(scale=0.01, size=(n, 4, 3)),
         mtq_applied=rng.normal(size=(n, 3)),
         currents_applied=rng.normal(size=(n, 4)),
