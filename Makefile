@@ -30,16 +30,17 @@ integration: setup
 	$(BIN)/python -m pytest -m ros -q $(PYTEST_ARGS)
 
 # Everything but the orbit-long acceptance runs (< 20 min on a fresh clone, docs/benchmarks.md §6);
-# a module's costly fixture is computed once per worker group (xdist_group).
+# --dist loadfile keeps each test module on one worker, so a module's costly fixture is computed once
+# (the xdist_group marks and --dist loadgroup do not group with pytest 9.2 + pytest-xdist 3.8: checked).
 test: setup lint
 	-$(BIN)/fastdds shm clean >/dev/null 2>&1  # stale segments of killed runs only (safe while others run)
-	$(BIN)/python -m pytest -q -n 2 --dist loadgroup -m "not acceptance" $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile -m "not acceptance" $(PYTEST_ARGS)
 
 # The whole-graph acceptance runs (tests/acceptance: MANEUVER 10 deg, NOMINAL i = 0 and 10 deg over one
 # orbit, SAFE detumble Monte Carlo), ~30 min on two cores; the orbit-long ones start first.
 acceptance: setup
 	-$(BIN)/fastdds shm clean >/dev/null 2>&1
-	$(BIN)/python -m pytest -q -n 2 --dist loadgroup -m acceptance $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q -n 2 --dist load -m acceptance $(PYTEST_ARGS)
 
 # Re-resolve requirements.txt into the full pinned set (needs the package registry).
 lock:

@@ -2,7 +2,7 @@
 models and the MEKF in the loop, the membrane plant (default formulation, docs/plant.md §10),
 realistic actuator limits (1000 A m^2, 5 A). Each test is one `sil run` (or one campaign) of a
 scenario file; the metrics come from the recorded truth (summary.json). Long: ~4-7 min each on
-this 2-core machine; they are collected first and `make test` (--dist loadgroup) hands each worker
+this 2-core machine; they are collected first and `make acceptance` (--dist load) hands each worker
 two tests at a time, so all four start first and the two longest on different workers (file order
 matters).
 """
