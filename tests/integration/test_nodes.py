@@ -14,7 +14,7 @@ import pytest
 from membrane_sil import params as P
 from membrane_sil.ros_env import die_with_parent, graph_environment
 from membrane_sil.topics import ACS, RECORDER, SENSORS, SIM
-from sil.runner import NODE_MODULES, node_parameters
+from sil.runner import NODE_MODULES, write_node_parameters
 from sil.scenario import load_scenario
 from tests.integration.helpers import DEMO, ROOT
 
@@ -22,17 +22,12 @@ pytestmark = pytest.mark.ros
 
 
 def _write_params(tmp_path: Path, active: list[str], *sets: str) -> dict[str, Path]:
+    """The run's parameter files as the runner writes them (plant.yaml, vehicle.yaml, one per node)."""
     scn = load_scenario(DEMO, list(sets))
-    import yaml
-
-    (tmp_path / "params").mkdir(parents=True, exist_ok=True)
-    (tmp_path / "params" / "plant.yaml").write_text(yaml.safe_dump(scn.plant_params))
-    files = {}
-    for node, cfg in node_parameters(scn, tmp_path, active).items():
-        if node == SIM:
-            cfg["exit_on_completion"] = True  # no runner here to stop it
-        files[node] = tmp_path / "params" / f"{node}.yaml"
-        P.write_ros_params(files[node], node, cfg)
+    configs = write_node_parameters(scn, tmp_path, active)
+    configs[SIM]["exit_on_completion"] = True  # no runner here to stop it
+    files = {node: tmp_path / "params" / f"{node}.yaml" for node in configs}
+    P.write_ros_params(files[SIM], SIM, configs[SIM])
     return files
 
 
