@@ -65,3 +65,10 @@ knowledge:                 # the flight software's knowledge errors (docs/flight
   magnetometer_loop_coefficient_fraction: 0.0   # the compensation's loop coefficients (T/A)
   magnetometer_mtq_coupling_fraction: 0.0   # the compensation's MTQ dipole field
   star_tracker_alignment_rad: [0.0, 0.0, 0.0]   # rad rotation vector added to the believed mounting
+
+dispersions: {}            # sil campaign: scenario key -> distribution, drawn per run from its seed
+                           # (docs/campaigns.md), e.g. initial.tilt_deg: {dist: normal, sigma: 1.0}
+criteria:                  # sil campaign: per-run checks on summary.json and the verdict (docs/campaigns.md)
+  checks: []               # e.g. ["pointing_error_final_deg <= 0.1", "lockstep_misses == 0"]
+  success_probability: 0.95  # pass: the Clopper-Pearson interval's lower bound is >= this
+  confidence: 0.95         # two-sided level of that interval

@@ -164,6 +164,21 @@ def _check_semantics(data: Mapping[str, Any], plant: dict[str, Any], nodes: Mapp
     except SchemaError as e:
         raise ScenarioError(str(e)) from e
     _check_environment(data)
+    _check_campaign_sections(data, plant, nodes)
+
+
+def _check_campaign_sections(
+    data: Mapping[str, Any], plant: dict[str, Any], nodes: Mapping[str, Any]
+) -> None:
+    """`dispersions` and `criteria` (used by sil campaign) are checked wherever a scenario is loaded."""
+    from sil.criteria import CriteriaError, parse_criteria
+    from sil.dispersions import DispersionError, parse_dispersions
+
+    try:
+        parse_dispersions(data["dispersions"], {**data, "plant": plant, **nodes})
+        parse_criteria(data["criteria"])
+    except (DispersionError, CriteriaError) as e:
+        raise ScenarioError(str(e)) from e
 
 
 def _check_environment(data: Mapping[str, Any]) -> None:

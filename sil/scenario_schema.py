@@ -4,7 +4,7 @@ section (`plant` by `plant_model`, `sensors`, `acs`, `ground`). Values of the de
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import Field
 
@@ -54,6 +54,14 @@ class Knowledge(Section):
     )
 
 
+class Criteria(Section):
+    checks: list[str] = key("per-run checks 'metric <op> value' on summary.json (sil/criteria.py)", "")
+    success_probability: float = key(
+        "the campaign passes when its Clopper-Pearson lower bound is >= this", "", gt=0, lt=1
+    )
+    confidence: float = key("two-sided level of the Clopper-Pearson interval", "", gt=0, lt=1)
+
+
 class ScenarioTop(RunParams):
     """Top level of a scenario file (`scenarios/defaults.yaml`), without the node sections."""
 
@@ -67,6 +75,11 @@ class ScenarioTop(RunParams):
     metrics: Metrics
     record: Record
     knowledge: Knowledge
+    dispersions: dict[str, dict[str, Any]] = key(
+        "sil campaign: scenario key -> {dist: normal|truncnormal|uniform|choice, ...} (sil/dispersions.py)",
+        "",
+    )
+    criteria: Criteria
 
 
 NODE_SCHEMAS: dict[str, type[Section]] = {"sensors": SensorsParams, "acs": AcsParams, "ground": GroundParams}

@@ -26,6 +26,27 @@ CORNER_BOUND_M = 0.015 * 15.0  # 1.5 % of the membrane size (issue 4)
 
 
 @pytest.mark.timeout(3000)
+@pytest.mark.parametrize("scenario", ["earth_pointing_eq_realistic", "earth_pointing_10deg_realistic"])
+def test_nominal_realistic_stays_within_the_magnetic_drift(
+    tmp_path: Path, ros_domain: int, scenario: str
+) -> None:
+    """NOMINAL over one orbit in the realistic world (IGRF-14 + J2 truth, on-board IGRF, knowledge
+    errors). The field's along-track component makes the precession torque partly along B, which no
+    dipole can give: the spin axis must leave nadir by the drift theta_c = int n_o (B.t)/(B.h) dt
+    (docs/control.md "The IGRF world"; an equatorial orbit sees the 9-11 deg geomagnetic inclination).
+    Bound: the pointing error never exceeds max |theta_c| (from the truth field along the run) by more
+    than the thesis world's 0.5 deg at i = 0, with the spin held, no saturation, no FDIR event."""
+    rc, output, s = sil_run(tmp_path / "n", ros_domain, scenario=SCENARIOS / f"{scenario}.yaml", timeout=2400)
+    assert rc == 0, output
+    assert s["pointing_error_max_deg"] < s["nadir_magnetic_drift_max_deg"] + 0.5
+    assert abs(s["spin_rate_final_radps"] - 0.1) < 1e-3
+    assert s["corner_displacement_max_m"] < CORNER_BOUND_M
+    assert s["actuator_saturation_time_s"] == 0.0
+    assert s["final_mode"] == "NOMINAL" and s["fdir_events"] == 0
+    assert s["lockstep_misses"] == 0
+
+
+@pytest.mark.timeout(3000)
 def test_nominal_equatorial_keeps_nadir_over_one_orbit(tmp_path: Path, ros_domain: int) -> None:
     rc, output, s = sil_run(
         tmp_path / "n", ros_domain, scenario=SCENARIOS / "earth_pointing_eq.yaml", timeout=2400
@@ -60,35 +81,32 @@ def test_nominal_inclined_stays_within_the_magnetic_bound(tmp_path: Path, ros_do
 
 @pytest.mark.timeout(2400)
 def test_safe_detumble_monte_carlo(tmp_path: Path) -> None:
-    """SAFE from a tumble, as a Monte Carlo smoke run: 5 seeds (sensor noise) with dispersed initial
-    transverse rate (1 sigma 3e-3 rad/s on the scenario's 0.011 rad/s) and tilt (1 sigma 2 deg); every run
-    must damp the transverse rate below 1 % of the spin within 400 s and keep the spin rate."""
+    """SAFE from a tumble, as a Monte Carlo smoke campaign on a local Dask cluster: 5 seeds (sensor
+    noise) with the scenario's dispersions (transverse rate 1 sigma 3e-3 rad/s on 0.011 rad/s, tilt
+    truncated-normal 2 deg) and its criteria (transverse rate below 1 % of the spin within 400 s, spin
+    within 1 %). Five runs cannot show 95 % (the lower bound of 5/5 is 0.48), so every run must pass."""
     out = tmp_path / "mc"
     cmd = sil_command(
         "campaign",
         str(SCENARIOS / "safe_detumble.yaml"),
-        "--seeds",
+        "--runs",
         "5",
         "--out",
         str(out),
-        "--jobs",
+        "--workers",
         "2",
-        "--tilt-sigma-deg",
-        "2.0",
-        "--rate-sigma-radps",
-        "3e-3",
+        "--no-report",
         "--set",
         "duration_s=400",
     )
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=1800, cwd=ROOT)
-    assert p.returncode == 0, p.stdout + p.stderr
-    rows = json.loads((out / "campaign.json").read_text())
-    assert len(rows) == 5 and len({r["transverse_rate_radps"][0] for r in rows}) == 5  # dispersed
+    assert p.returncode == 1, p.stdout + p.stderr  # the verdict: FAIL on the lower bound alone
+    rows = json.loads((out / "campaign_rows.json").read_text())
+    assert len(rows) == 5 and len({r["initial.transverse_rate_radps"][0] for r in rows}) == 5  # dispersed
     for r in rows:
-        assert r["exit_status"] == "completed", r
-        assert r["transverse_rate_final_radps"] < 1e-3, r  # from ~0.011 rad/s
-        assert abs(r["spin_rate_final_radps"] - 0.1) < 1e-3, r
-        assert r["fdir_events"] == 0 and r["lockstep_misses"] == 0, r
+        assert r["criteria_met"], r
+    v = json.loads((out / "campaign_summary.json").read_text())["verdict"]
+    assert v["successes"] == 5 and v["interval"][0] == pytest.approx(0.025**0.2)
 
 
 @pytest.mark.timeout(2400)

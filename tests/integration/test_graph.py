@@ -309,31 +309,3 @@ def test_injected_faults_go_safe_with_the_reason_and_ground_recovers(tmp_path: P
     assert modes[3][2].startswith("FDIR: star tracker lost") and 269.0 <= modes[3][0] <= 272.0
     assert modes[4][2] == "ground command 3" and modes[4][0] == 400.0
     assert s["final_mode"] == "NOMINAL" and s["fdir_events"] == 2
-
-
-def test_campaign_runs_seeds_in_parallel_and_tabulates(tmp_path: Path) -> None:
-    out = tmp_path / "mc"
-    p = subprocess.run(
-        sil_command(
-            "campaign",
-            str(DEMO),
-            "--seeds",
-            "2",
-            "--out",
-            str(out),
-            "--set",
-            "duration_s=20",
-            "--set",
-            "plant_model=standin",
-        ),
-        capture_output=True,
-        text=True,
-        timeout=600,
-        cwd=ROOT,
-    )
-    assert p.returncode == 0, p.stdout + p.stderr
-    rows = json.loads((out / "campaign.json").read_text())
-    assert [r["seed"] for r in rows] == [1, 2]
-    assert all(r["exit_status"] == "completed" for r in rows)
-    assert rows[0]["tilt_deg"] != rows[1]["tilt_deg"]  # dispersed initial states
-    assert (out / "campaign.csv").read_text().startswith("seed,tilt_deg")
