@@ -41,3 +41,31 @@ ground:
   timeline:
     # t = 70 s: after the GPS warm start (60 s), so the ACS has orbit knowledge for the orbit frame
     - {t: 70.0, mode: MANEUVER, target: {frame: orbit, direction: [0.0, 0.0, 1.0]}}
+# sil campaign (docs/campaigns.md): the dispersed Monte Carlo of this maneuver. Each run draws its
+# initial state, its knowledge errors and its sensor calibration errors from its seed (on top of the
+# per-seed sensor noise); the knowledge errors are dispersed around zero with the magnitudes stated
+# above as 1 sigma [choice: the stated values are one plausible draw, not a known bias].
+dispersions:
+  initial.tilt_deg: {dist: truncnormal, sigma: 1.0, low: 7.0, high: 13.0}   # 10 deg +- 1 deg (1 sigma)
+  initial.transverse_rate_radps: {dist: normal, sigma: 1.0e-4}   # rad/s per axis: a residual nutation
+  orbit.phase_deg: {dist: uniform, low: 0.0, high: 360.0}         # start anywhere along the orbit
+  knowledge.hub_mass_fraction: {dist: normal, mean: 0.0, sigma: 0.01}
+  knowledge.hub_inertia_fraction: {dist: normal, mean: 0.0, sigma: 0.04}
+  knowledge.membrane_youngs_modulus_fraction: {dist: normal, mean: 0.0, sigma: 0.10}
+  knowledge.membrane_areal_density_fraction: {dist: normal, mean: 0.0, sigma: 0.05}
+  knowledge.loop_area_fraction: {dist: truncnormal, mean: -0.02, sigma: 0.01, low: -0.05, high: 0.0}
+  knowledge.magnetometer_loop_coefficient_fraction: {dist: normal, mean: 0.0, sigma: 0.05}
+  knowledge.magnetometer_mtq_coupling_fraction: {dist: normal, mean: 0.0, sigma: 0.04}
+  knowledge.star_tracker_alignment_rad: {dist: normal, mean: 0.0, sigma: 4.8e-5}   # 10 arcsec per axis
+  sensors.gyro.bias_radps: {dist: normal, mean: 0.0, sigma: 2.0e-5}   # ~4 deg/hr turn-on bias per axis
+  sensors.magnetometer.hard_iron_t: {dist: normal, mean: 0.0, sigma: 3.0e-7}
+criteria:                  # the acceptance criteria of tests/acceptance (issue 4): per run
+  checks:
+    - exit_status == completed
+    - pointing_error_final_deg <= 0.1
+    - convergence_time_s <= 4000
+    - corner_displacement_max_fraction <= 0.015
+    - fdir_events == 0
+    - lockstep_misses == 0
+  success_probability: 0.95
+  confidence: 0.95

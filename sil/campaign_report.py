@@ -30,6 +30,7 @@ HIST_METRICS = (
     "transverse_rate_final_radps",
     "real_time_factor",
 )
+SCATTER_OUTPUTS = ("convergence_time_s", "pointing_error_final_deg")
 WORST_BY = "pointing_error_final_deg"
 REPORTED_RUNS = 5  # failed first, then the worst by WORST_BY: each gets its `sil report`
 
@@ -73,44 +74,42 @@ def _histograms(rows: Sequence[Mapping[str, Any]], png: Path) -> bool:
     return True
 
 
-def _scatter(rows: Sequence[Mapping[str, Any]], inputs: Mapping[str, list[Any]], png: Path) -> bool:
-    if not inputs:
-        return False
-    outputs = [
-        m for m in ("convergence_time_s", "pointing_error_final_deg") if any(_finite(r.get(m)) for r in rows)
-    ]
-    if not outputs:
+def _scatter(
+    rows: Sequence[Mapping[str, Any]], inputs: Mapping[str, list[Any]], output: str, png: Path
+) -> bool:
+    """`output` against each dispersed input, four panels a row; red: failed, ▲ at the top: none."""
+    ys = [r.get(output) for r in rows]
+    if not inputs or not any(_finite(y) for y in ys):
         return False
     names = list(inputs)
-    fig, axes = plt.subplots(
-        len(outputs), len(names), figsize=(3.2 * len(names), 2.8 * len(outputs)), squeeze=False
-    )
+    ncol = min(4, len(names))
+    nrow = math.ceil(len(names) / ncol)
+    fig, axes = plt.subplots(nrow, ncol, figsize=(3.2 * ncol, 2.6 * nrow), squeeze=False)
     met = [bool(r.get("criteria_met")) for r in rows]
-    for i, out in enumerate(outputs):
-        ys = [r.get(out) for r in rows]
-        for j, name in enumerate(names):
-            ax = axes[i][j]
-            for flag, color in ((True, "tab:blue"), (False, "tab:red")):
-                pts = [
-                    (x, y)
-                    for x, y, m in zip(inputs[name], ys, met, strict=True)
-                    if m is flag and _finite(x) and _finite(y)
-                ]
-                if pts:
-                    ax.scatter(*zip(*pts, strict=True), s=10, color=color)
-                if out == "convergence_time_s":  # never converged: drawn at the top edge
-                    miss = [
-                        x
-                        for x, y, m in zip(inputs[name], ys, met, strict=True)
-                        if m is flag and _finite(x) and y is None
-                    ]
-                    if miss:
-                        ax.scatter(miss, [ax.get_ylim()[1]] * len(miss), marker="^", s=14, color=color)
-            ax.set_xlabel(name, fontsize=8)
-            ax.set_ylabel(out, fontsize=8)
-            ax.tick_params(labelsize=7)
+    top = max(float(y) for y in ys if y is not None and _finite(y))
+    for ax, name in zip(axes.flat, names, strict=False):
+        for flag, color in ((True, "tab:blue"), (False, "tab:red")):
+            pts = [
+                (x, y)
+                for x, y, m in zip(inputs[name], ys, met, strict=True)
+                if m is flag and _finite(x) and _finite(y)
+            ]
+            if pts:
+                ax.scatter(*zip(*pts, strict=True), s=10, color=color)
+            miss = [
+                x
+                for x, y, m in zip(inputs[name], ys, met, strict=True)
+                if m is flag and _finite(x) and y is None
+            ]
+            if miss:
+                ax.scatter(miss, [top] * len(miss), marker="^", s=16, color=color)
+        ax.set_xlabel(name, fontsize=8)
+        ax.set_ylabel(output, fontsize=8)
+        ax.tick_params(labelsize=7)
+    for ax in list(axes.flat)[len(names) :]:
+        ax.axis("off")
     fig.tight_layout()
-    fig.savefig(png, dpi=90)
+    fig.savefig(png, dpi=80)
     plt.close(fig)
     return True
 
@@ -149,7 +148,7 @@ def write_report(
             base_keys.append(b)
     inputs = _inputs(rows, base_keys)
     has_hist = _histograms(rows, rep / "histograms.png")
-    has_scatter = _scatter(rows, inputs, rep / "inputs.png")
+    scatters = [o for o in SCATTER_OUTPUTS if _scatter(rows, inputs, o, rep / f"inputs_{o}.png")]
 
     failed = [r for r in rows if not r.get("criteria_met")]
     ranked = sorted(
@@ -207,9 +206,10 @@ def write_report(
         parts.append("</table>")
     if has_hist:
         parts.append("<h2>Histograms</h2><img src='histograms.png' alt='histograms'>")
-    if has_scatter:
-        parts.append("<h2>Outcome against each dispersed input</h2><p>red: failed; ▲ never converged.</p>")
-        parts.append("<img src='inputs.png' alt='inputs'>")
+    for o in scatters:
+        parts.append(f"<h2>{o} against each dispersed input</h2>")
+        parts.append("<p>red: failed; ▲ at the top: none (never converged).</p>")
+        parts.append(f"<img src='inputs_{o}.png' alt='{o}'>")
     title = "Failed runs, then the worst" if failed else f"Worst runs by {WORST_BY}"
     parts.append(
         f"<h2>{title}</h2><table><tr><th>seed</th><th>folder</th><th>bag</th><th>report</th>"

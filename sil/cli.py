@@ -251,8 +251,12 @@ def build_parser() -> argparse.ArgumentParser:
     val = sub.add_parser("validate", help="the plant against the thesis's validation targets (V1-V40)")
     val.add_argument("rest", nargs=argparse.REMAINDER, help="[--cases V1,V2,...] [--json FILE] [--quick]")
     val.set_defaults(func=_cmd_validate)
-    camp = sub.add_parser("campaign", help="Monte Carlo: N seeded, dispersed runs in parallel, one table")
-    camp.add_argument("rest", nargs=argparse.REMAINDER, help="SCENARIO --seeds N [--jobs J] [--out DIR] ...")
+    camp = sub.add_parser("campaign", help="dispersed Monte Carlo on Dask: N runs, criteria, verdict, report")
+    camp.add_argument(
+        "rest",
+        nargs=argparse.REMAINDER,
+        help="SCENARIO --runs N [--out DIR] [--workers W | --scheduler A] ...",
+    )
     camp.set_defaults(func=_cmd_campaign)
     report = sub.add_parser("report", help="plots and report.html of a finished run directory")
     report.add_argument("run_dir", help="directory written by `sil run --out`")
