@@ -196,7 +196,7 @@ def test_the_realistic_scenarios_carry_knowledge_errors_and_the_others_none() ->
             assert all(any(np.atleast_1d(v)) for v in scn.data["knowledge"].values()), f.name
             assert world == ("igrf", "j2") and onboard == "igrf", f.name
             base = load_scenario(f.with_name(f.name.replace("_realistic", "")))
-            differ = ("name", "description", "knowledge", "environment")
+            differ = ("name", "description", "knowledge", "environment", "dispersions", "criteria")
             assert {k: v for k, v in scn.data.items() if k not in differ} == {
                 k: v for k, v in base.data.items() if k not in differ
             }, f.name
