@@ -1,21 +1,35 @@
-"""Failure detection (the isolation and recovery are the mode manager's: SAFE, with the reason).
+"""Failure detection (isolation and recovery are the mode manager's: SAFE with the reason, held while a
+fault is active). Thresholds, latencies and their derivation: docs/faults.md.
 
-Each check is edge-triggered: it raises one event when its condition begins and re-arms once the
-condition has cleared, so a persistent fault is one event, not one per step.
+Every monitor is level-triggered with hysteresis: its condition is evaluated at every control step;
+the fault becomes active when the condition has held for the monitor's persistence (one event, the
+reason kept), stays active while it holds, and clears only after the condition has been false for
+`clear_time_s`. While any fault is active the mode manager holds SAFE: FDIR enters SAFE again if
+anything left it, and ground commands that would leave SAFE are refused with the fault named
+(acs_node/mode_manager.py). A fault that clears and comes back is a new event.
 
-- rate:           |omega| above `max_rate_radps`
-- gyro_silent:    no gyro sample for `sensor_timeout_s`
-- star_tracker:   no valid star-tracker solution and no reported exclusion (Sun/Earth cone, capture rate,
-                  re-acquisition: StarTrackerAttitude.status) for `star_tracker_timeout_s` (after the
-                  first solution): a tracker that says why it has no solution is not lost
-- mtq:            MTQ telemetry differs from the command in force by more than
-                  `mtq_residual_am2` + `mtq_residual_fraction` |command| on an axis for
-                  `mtq_residual_samples` consecutive samples (a stuck or dead coil)
-- estimator:      the attitude filter reports divergence
+- rate:             |omega| above `max_rate_radps`
+- gyro_silent:      no gyro sample for `sensor_timeout_s`
+- gyro_stuck:       an axis of the gyro repeats the same value for `gyro_stuck_samples` samples (the
+                    output noise is ~0.9 LSB: a live axis repeats a value with probability ~0.3)
+- star_tracker:     after the first solution, no valid solution and no reported exclusion (Sun/Earth
+                    cone, capture rate, re-acquisition: StarTrackerAttitude.status) for
+                    `star_tracker_timeout_s`, or no valid solution whatever the status for
+                    `star_tracker_no_attitude_timeout_s` (longer than the longest predicted exclusion)
+- mtq:              MTQ telemetry differs from the command in force by more than `mtq_residual_am2` +
+                    `mtq_residual_fraction` |command| on an axis for `mtq_residual_samples` samples
+- estimator:        the attitude filter reports divergence
+- attitude_check:   the estimate disagrees with an independent measurement: the mean, over
+                    `attitude_check_window_s`, of the angle between the magnetometer's field (own fields
+                    removed, not the filter's calibration) and the on-board field model rotated into the
+                    body by the estimate exceeds `attitude_check_threshold_deg` (0: off)
 """
 
 from __future__ import annotations
 
+import math
+from collections import deque
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -25,78 +39,198 @@ FloatArray = NDArray[np.float64]
 AXIS = "xyz"
 
 
-class Fdir:
-    def __init__(self, params: dict[str, Any]) -> None:
-        self.p = params
-        self.active: set[str] = set()
-        self.last_gyro_ns: int | None = None
-        self.first_ns: int | None = None
-        self.last_star_ns: int | None = None
-        self.mtq_count = np.zeros(3, dtype=int)
+@dataclass
+class Monitor:
+    """One level-triggered check: active after `persistence` consecutive true evaluations, cleared
+    after the condition has been false for `clear_ns`."""
 
-    def _edge(self, name: str, condition: bool, reason: str, events: list[str]) -> None:
-        if condition and name not in self.active:
-            self.active.add(name)
+    name: str
+    clear_ns: int
+    persistence: int = 1
+    active: bool = False
+    reason: str = ""
+    true_count: int = 0
+    false_since_ns: int | None = None
+
+    def update(self, now_ns: int, condition: bool, reason: str) -> bool:
+        """Evaluate; True when the fault became active at this step."""
+        if condition:
+            self.true_count += 1
+            self.false_since_ns = None
+            if not self.active and self.true_count >= self.persistence:
+                self.active, self.reason = True, reason
+                return True
+            return False
+        self.true_count = 0
+        if self.active:
+            if self.false_since_ns is None:
+                self.false_since_ns = now_ns
+            if now_ns - self.false_since_ns >= self.clear_ns:
+                self.active, self.reason, self.false_since_ns = False, "", None
+        return False
+
+
+@dataclass
+class AttitudeCheckInput:
+    """What the independent attitude check needs at one step (None entries: not evaluated)."""
+
+    field_body_measured_t: FloatArray | None  # magnetometer, own MTQ and loop fields removed
+    field_body_predicted_t: FloatArray | None  # on-board model at the estimated position, by the estimate
+
+
+@dataclass
+class Fdir:
+    p: dict[str, Any]
+    monitors: dict[str, Monitor] = field(default_factory=dict)
+    last_gyro_ns: int | None = None
+    first_ns: int | None = None
+    last_star_ns: int | None = None  # last valid or explained sample
+    last_star_valid_ns: int | None = None
+    mtq_count: FloatArray = field(default_factory=lambda: np.zeros(3, dtype=int))
+    gyro_last: FloatArray | None = None
+    gyro_repeats: FloatArray = field(default_factory=lambda: np.zeros(3, dtype=int))
+    residuals_deg: deque[tuple[int, float]] = field(default_factory=deque)
+
+    def __post_init__(self) -> None:
+        clear_ns = round(float(self.p["clear_time_s"]) * 1e9)
+        names = ("rate", "gyro_silent", "gyro_stuck", "star_tracker", "mtq", "estimator", "attitude_check")
+        self.monitors = {n: Monitor(n, clear_ns) for n in names}
+
+    @property
+    def active(self) -> dict[str, str]:
+        """The active faults: monitor name -> reason (the reason of the step it became active)."""
+        return {n: m.reason for n, m in self.monitors.items() if m.active}
+
+    def _update(self, now_ns: int, name: str, condition: bool, reason: str, events: list[str]) -> None:
+        if self.monitors[name].update(now_ns, condition, reason):
             events.append(reason)
-        elif not condition:
-            self.active.discard(name)
 
     def check(
         self,
         now_ns: int,
         rate_body: FloatArray,
-        gyro_stamps: list[int],
-        star_valid_stamps: list[int],
+        gyro: list[tuple[int, FloatArray]],
+        star_alive_stamps: list[int],
+        star_solution_stamps: list[int],
         mtq_telemetry: list[FloatArray],
         mtq_command_in_force: FloatArray,
         estimator_diverged: bool,
+        attitude: AttitudeCheckInput | None = None,
     ) -> list[str]:
-        """Events that began this step (each a reason string)."""
+        """Faults that became active this step (each a reason string). `gyro`: this step's samples
+        (stamp, rate); `star_alive_stamps`: tracker samples with a solution or a reported exclusion;
+        `star_solution_stamps`: those with a valid solution."""
         p = self.p
         events: list[str] = []
         self.first_ns = now_ns if self.first_ns is None else self.first_ns
-        if gyro_stamps:
-            self.last_gyro_ns = max(gyro_stamps)
-        if star_valid_stamps:
-            self.last_star_ns = max(star_valid_stamps)
+        if gyro:
+            self.last_gyro_ns = max(t for t, _ in gyro)
+        if star_alive_stamps:
+            self.last_star_ns = max(star_alive_stamps)
+        if star_solution_stamps:
+            self.last_star_valid_ns = max(star_solution_stamps)
+
         rate = float(np.linalg.norm(rate_body))
-        self._edge(
-            "rate",
-            rate > float(p["max_rate_radps"]),
-            f"body rate {rate:.3f} rad/s above {p['max_rate_radps']} rad/s",
-            events,
-        )
+        limit = float(p["max_rate_radps"])
+        self._update(now_ns, "rate", rate > limit, f"body rate {rate:.3f} rad/s above {limit} rad/s", events)
+
         gyro_age = (now_ns - (self.last_gyro_ns if self.last_gyro_ns is not None else self.first_ns)) * 1e-9
-        self._edge(
+        self._update(
+            now_ns,
             "gyro_silent",
             gyro_age > float(p["sensor_timeout_s"]),
             f"gyro silent for {gyro_age:.1f} s",
             events,
         )
-        if self.last_star_ns is not None:
-            star_age = (now_ns - self.last_star_ns) * 1e-9
-            self._edge(
-                "star_tracker",
-                star_age > float(p["star_tracker_timeout_s"]),
-                f"star tracker lost: no solution and no reported exclusion for {star_age:.0f} s",
-                events,
-            )
-        if mtq_telemetry:
-            m = mtq_telemetry[-1]
-            tol = float(p["mtq_residual_am2"]) + float(p["mtq_residual_fraction"]) * np.abs(
-                mtq_command_in_force
-            )
-            bad = np.abs(m - mtq_command_in_force) > tol
-            self.mtq_count = np.where(bad, self.mtq_count + 1, 0)
-            tripped = self.mtq_count >= int(p["mtq_residual_samples"])
-            if tripped.any():
-                k = int(np.argmax(tripped))
-                reason = (
-                    f"actuator fault: MTQ {AXIS[k]} axis commanded {mtq_command_in_force[k]:.1f} A m^2, "
-                    f"measured {m[k]:.1f} A m^2"
-                )
-            else:
-                reason = ""
-            self._edge("mtq", bool(tripped.any()), reason, events)
-        self._edge("estimator", estimator_diverged, "attitude estimator diverged (NIS)", events)
+        self._check_gyro_stuck(now_ns, [np.asarray(w, dtype=float) for _, w in gyro], events)
+        self._check_star_tracker(now_ns, events)
+        self._check_mtq(now_ns, mtq_telemetry, mtq_command_in_force, events)
+        self._update(now_ns, "estimator", estimator_diverged, "attitude estimator diverged (NIS)", events)
+        self._check_attitude(now_ns, attitude, events)
         return events
+
+    def _check_gyro_stuck(self, now_ns: int, rates: list[FloatArray], events: list[str]) -> None:
+        n = int(self.p["gyro_stuck_samples"])
+        for w in rates:
+            if w.shape != (3,) or not np.all(np.isfinite(w)):
+                continue
+            if self.gyro_last is not None:
+                self.gyro_repeats = np.where(w == self.gyro_last, self.gyro_repeats + 1, 0)
+            self.gyro_last = w
+        stuck = self.gyro_repeats >= n - 1
+        k = int(np.argmax(stuck))
+        reason = (
+            f"gyro {AXIS[k]} axis stuck at {self.gyro_last[k]:.6g} rad/s for {n} samples"
+            if stuck.any() and self.gyro_last is not None
+            else ""
+        )
+        self._update(now_ns, "gyro_stuck", bool(stuck.any()), reason, events)
+
+    def _check_star_tracker(self, now_ns: int, events: list[str]) -> None:
+        if self.last_star_valid_ns is None:  # before the first solution: acquisition, not a loss
+            return
+        p = self.p
+        silent_s = (now_ns - (self.last_star_ns or self.last_star_valid_ns)) * 1e-9
+        no_attitude_s = (now_ns - self.last_star_valid_ns) * 1e-9
+        if silent_s > float(p["star_tracker_timeout_s"]):
+            lost, reason = (
+                True,
+                f"star tracker lost: no solution and no reported exclusion for {silent_s:.0f} s",
+            )
+        elif no_attitude_s > float(p["star_tracker_no_attitude_timeout_s"]):
+            lost, reason = (
+                True,
+                f"star tracker lost: no valid attitude for {no_attitude_s:.0f} s whatever its status",
+            )
+        else:
+            lost, reason = False, ""
+        self._update(now_ns, "star_tracker", lost, reason, events)
+
+    def _check_mtq(
+        self, now_ns: int, telemetry: list[FloatArray], command: FloatArray, events: list[str]
+    ) -> None:
+        if not telemetry:
+            return
+        p = self.p
+        m = telemetry[-1]
+        tol = float(p["mtq_residual_am2"]) + float(p["mtq_residual_fraction"]) * np.abs(command)
+        bad = np.abs(m - command) > tol
+        self.mtq_count = np.where(bad, self.mtq_count + 1, 0)
+        tripped = self.mtq_count >= int(p["mtq_residual_samples"])
+        k = int(np.argmax(tripped))
+        reason = (
+            f"actuator fault: MTQ {AXIS[k]} axis commanded {command[k]:.1f} A m^2, measured {m[k]:.1f} A m^2"
+            if tripped.any()
+            else ""
+        )
+        self._update(now_ns, "mtq", bool(tripped.any()), reason, events)
+
+    def _check_attitude(self, now_ns: int, check: AttitudeCheckInput | None, events: list[str]) -> None:
+        threshold = float(self.p["attitude_check_threshold_deg"])
+        if threshold <= 0.0:
+            return
+        window_ns = round(float(self.p["attitude_check_window_s"]) * 1e9)
+        if (
+            check is not None
+            and check.field_body_measured_t is not None
+            and check.field_body_predicted_t is not None
+        ):
+            a, b = check.field_body_measured_t, check.field_body_predicted_t
+            na, nb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
+            if na > 0.0 and nb > 0.0 and math.isfinite(na) and math.isfinite(nb):
+                cos = max(-1.0, min(1.0, float(a @ b) / (na * nb)))
+                self.residuals_deg.append((now_ns, math.degrees(math.acos(cos))))
+        else:
+            self.residuals_deg.clear()  # no estimate or no field: start the window again
+        while self.residuals_deg and self.residuals_deg[0][0] <= now_ns - window_ns:
+            self.residuals_deg.popleft()
+        full = bool(self.residuals_deg) and now_ns - self.residuals_deg[0][0] >= 0.9 * window_ns
+        mean = float(np.mean([r for _, r in self.residuals_deg])) if self.residuals_deg else 0.0
+        self._update(
+            now_ns,
+            "attitude_check",
+            full and mean > threshold,
+            f"attitude check: the estimate is {mean:.1f} deg off the magnetometer (mean over "
+            f"{self.p['attitude_check_window_s']:g} s, threshold {threshold:g} deg)",
+            events,
+        )

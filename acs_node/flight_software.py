@@ -24,7 +24,7 @@ from acs_node.control.controller import Controllers
 from acs_node.control.law import ControlInput
 from acs_node.estimation.estimator import AttitudeEstimator
 from acs_node.estimation.mag_calibration import own_field
-from acs_node.fdir import Fdir
+from acs_node.fdir import AttitudeCheckInput, Fdir
 from acs_node.mode_manager import Ack, ModeManager
 from acs_node.vehicle import load_vehicle, magnetometer_compensation, model_params
 from membrane_sil import astro
@@ -130,6 +130,7 @@ class FlightSoftware:
         self.loop_count = self.controllers.n_loops
         self.fdir = Fdir(params["fdir"])
         self.b_last: FloatArray | None = None
+        self.b_raw_last: FloatArray | None = None
         self.camera: tuple[FloatArray, FloatArray] | None = None
         # On-board actuation timing (lockstep.actuation_delay_steps d): the command computed in cycle k
         # acts over [t_k+d, t_k+d+1]. The command in force over the step that just ended is the one
@@ -182,6 +183,7 @@ class FlightSoftware:
         magnetometer = frame.samples["magnetometer"]
         if magnetometer:
             self.b_last = magnetometer[-1][1] - own
+        self.b_raw_last = self.b_last if magnetometer else None  # this step's sample only
         for _, indices, displacement, valid in frame.samples["membrane_camera"]:
             if valid:
                 self.camera = (np.asarray(indices), np.asarray(displacement))
@@ -206,6 +208,16 @@ class FlightSoftware:
         if not all(int(i) in where for i in wanted):
             return None
         return displacement[[where[int(i)] for i in wanted]]
+
+    def _attitude_check_input(
+        self, q: FloatArray | None, r: FloatArray | None, now_s: float
+    ) -> AttitudeCheckInput:
+        """The magnetometer (own fields removed) and the on-board field at the estimated position seen
+        through the estimate: an attitude measurement the star tracker does not enter."""
+        if q is None or r is None or self.b_raw_last is None:
+            return AttitudeCheckInput(None, None)
+        predicted = Q.rotate(Q.conjugate(q), self.estimator.field.field_eci(r, now_s))
+        return AttitudeCheckInput(self.b_raw_last, np.asarray(predicted, dtype=float))
 
     # -- targets --------------------------------------------------------------------------------
     def _target_eci(self, r: FloatArray | None, v: FloatArray | None) -> FloatArray | None:
@@ -250,19 +262,23 @@ class FlightSoftware:
         q = est.attitude_eci if valid else None
         gyro = frame.samples["gyro"]
         rate = est.rate_body if valid else (gyro[-1][1] if gyro else np.zeros(3))
+        orbit = est.orbit_position_velocity(frame.time_ns)
+        r, v = orbit if orbit is not None else (None, None)
+        stars = frame.samples["star_tracker"]
         for event in self.fdir.check(
             frame.time_ns,
             rate,
-            [t for t, _ in gyro],
-            [t for t, _, ok, _, _ in frame.samples["star_tracker"] if ok] + frame.star_tracker_explained,
+            [(t, w) for t, w in gyro],
+            [t for t, _, ok, _, _ in stars if ok] + frame.star_tracker_explained,
+            [t for t, _, ok, _, _ in stars if ok],
             [m for _, m in frame.samples["mtq_telemetry"]],
             self.mtq_in_force,
             estimator_diverged=bool(est.diverged),
+            attitude=self._attitude_check_input(q, r, now_s),
         ):
-            self.modes.fdir(event)
+            acks += self.modes.fdir(event, now_s)
+        acks += self.modes.hold(self.fdir.active, now_s)
 
-        orbit = est.orbit_position_velocity(frame.time_ns)
-        r, v = orbit if orbit is not None else (None, None)
         target = self._target_eci(r, v)
         dipole: FloatArray = np.zeros(3)
         currents: FloatArray = np.zeros(self.loop_count)
@@ -306,7 +322,7 @@ class FlightSoftware:
         dipole = np.asarray(dipole, dtype=float)
         currents = np.asarray(currents, dtype=float)
         if not (np.all(np.isfinite(dipole)) and np.all(np.isfinite(currents))):
-            self.modes.fdir("non-finite actuator command")
+            acks += self.modes.fdir("non-finite actuator command", now_s)
             dipole, currents = np.zeros(3), np.zeros(self.loop_count)
         dipole, currents, clipped = self._limit(dipole, currents)
         if saturated or clipped:

@@ -1,5 +1,10 @@
 """Mode manager: SAFE at start-up, validated ground commands (immediate or time-tagged),
-automatic SAFE on FDIR triggers with the reason kept, every command acknowledged."""
+automatic SAFE on FDIR triggers with the reason kept, every command acknowledged.
+
+FDIR authority (docs/faults.md): an FDIR event enters SAFE and cancels every queued time-tagged
+command that would leave SAFE (each acknowledged again: "cancelled", with the event); while a fault is
+active (`hold`), a command that would leave SAFE is refused when it comes due or arrives, with the
+active faults named, and SAFE is re-entered if anything left it."""
 
 from __future__ import annotations
 
@@ -27,6 +32,8 @@ class ModeManager:
         self.rejected = 0
         self.fdir_events = 0
         self.last_fdir_event = ""
+        self.holding: dict[str, str] = {}  # active faults (monitor -> reason): SAFE is held
+        self.refused = 0  # commands refused or cancelled by FDIR
 
     def _enter(self, mode: int, reason: str, req: ModeRequest | None) -> None:
         if mode != self.mode:
@@ -46,6 +53,16 @@ class ModeManager:
         return [self._execute(req)]
 
     def _execute(self, req: ModeRequest) -> Ack:
+        if req.mode != SAFE and self.holding:
+            self.refused += 1
+            faults = "; ".join(self.holding.values())
+            return Ack(
+                req.command_id,
+                False,
+                f"refused: FDIR holds SAFE while a fault is active: {faults}",
+                False,
+                self.mode,
+            )
         self._enter(req.mode, f"ground command {req.command_id}", req)
         return Ack(req.command_id, True, f"executed: {MODE_NAMES[req.mode]}", True, self.mode)
 
@@ -56,9 +73,21 @@ class ModeManager:
             acks.append(self._execute(self.queue.pop(0)))
         return acks
 
-    def fdir(self, event: str) -> None:
-        """An FDIR trigger: go to SAFE with the reason (counted once per entry)."""
+    def fdir(self, event: str, now_s: float) -> list[Ack]:
+        """An FDIR trigger: go to SAFE with the reason; cancel the queued commands that would leave it."""
         self.fdir_events += 1
         self.last_fdir_event = event
         if self.mode != SAFE:
             self._enter(SAFE, f"FDIR: {event}", None)
+        stale = [r for r in self.queue if r.mode != SAFE]
+        self.queue = [r for r in self.queue if r.mode == SAFE]
+        self.refused += len(stale)
+        why = f"cancelled: FDIR entered SAFE at t={now_s:.1f} s ({event}); queued for t={{:g}} s"
+        return [Ack(r.command_id, False, why.format(r.execute_at_s), False, self.mode) for r in stale]
+
+    def hold(self, faults: dict[str, str], now_s: float) -> list[Ack]:
+        """The active faults of this step (level): SAFE is held while there are any."""
+        self.holding = dict(faults)
+        if faults and self.mode != SAFE:
+            return self.fdir(f"{next(iter(faults.values()))} (still active)", now_s)
+        return []

@@ -44,6 +44,15 @@ class Fdir(Section):
     mtq_residual_samples: int = key(
         "consecutive samples beyond tolerance that declare an actuator fault", "", ge=1
     )
+    star_tracker_no_attitude_timeout_s: float = key(
+        "no valid tracker solution, whatever its status, for this long: SAFE", "s", gt=0
+    )
+    gyro_stuck_samples: int = key("an axis repeating one value for this many samples: SAFE", "", ge=2)
+    attitude_check_threshold_deg: float = key(
+        "estimate vs magnetometer: mean residual angle that declares a fault (0 = off)", "deg", ge=0
+    )
+    attitude_check_window_s: float = key("window of the attitude check's mean", "s", gt=0)
+    clear_time_s: float = key("time a condition must stay false before its fault clears", "s", ge=0)
 
 
 class Estimator(Section):

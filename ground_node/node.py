@@ -7,7 +7,7 @@ import json
 import time
 from typing import Any
 
-from ground_node.timeline import parse_timeline
+from ground_node.timeline import parse_timeline, uplink_times
 from membrane_sil import rosnode
 from membrane_sil.commands import MODE_NAMES, ModeRequest, request_from_message, validate
 from membrane_sil.topics import ACS, GRAPH_NODES, GROUND, SEND_COMMAND_SERVICE
@@ -27,7 +27,13 @@ class GroundNode:
     def __init__(self, node: Any, cfg: dict[str, Any], stop: rosnode.StopFlag) -> None:
         self.node, self.stop, self.cfg = node, stop, cfg
         self.log = node.get_logger()
-        self.timeline = parse_timeline(cfg.get("timeline", []))
+        entries = cfg.get("timeline", [])
+        timeline = parse_timeline(entries)
+        uplinks = uplink_times(entries)
+        self.timeline = [r for r, u in zip(timeline, uplinks, strict=True) if u is None]  # before step 1
+        self.later = sorted(  # sent when on-board time reaches uplink_t
+            ((u, r) for r, u in zip(timeline, uplinks, strict=True) if u is not None), key=lambda x: x[0]
+        )
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
         self.executor = rosnode.make_executor()
         self.executor.add_node(node)
@@ -49,7 +55,7 @@ class GroundNode:
         )
         from membrane_sil_interfaces.srv import SendModeCommand
 
-        self.next_command_id = len(self.timeline) + 1
+        self.next_command_id = len(timeline) + 1
         node.create_service(SendModeCommand, SEND_COMMAND_SERVICE, self._on_send_command)
         self.last_mode: int | None = None
         self.last_fdir = 0
@@ -97,6 +103,20 @@ class GroundNode:
     def _on_status(self, msg: Any) -> None:
         self.onboard_time_ns = max(self.onboard_time_ns, rosnode.stamp_ns(msg.header))
         t = rosnode.stamp_ns(msg.header) * 1e-9
+        while self.later and self.later[0][0] <= t + 1e-9:
+            from membrane_sil_interfaces.msg import ModeCommand
+
+            _, req = self.later.pop(0)
+            cmd = fill_command(ModeCommand(), req)
+            rosnode.stamp(cmd.header, self.onboard_time_ns)
+            self.endpoints.pubs["/ground/mode_cmd"].publish(cmd)
+            self._event(
+                t=t,
+                event="uplink",
+                command_id=req.command_id,
+                mode=MODE_NAMES[req.mode],
+                execute_at_s=req.execute_at_s,
+            )
         if msg.mode != self.last_mode:
             self.log.info(f"t={t:.1f} s: mode {MODE_NAMES.get(msg.mode, msg.mode)} ({msg.mode_reason})")
             self._event(

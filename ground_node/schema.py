@@ -52,6 +52,9 @@ class TimelineEntry(Section):
     t: float = Field(0.0, ge=0, description="execution time, sim s")
     mode: Mode = key("mode to enter (case-insensitive)", "")
     target: Target | None = Field(None, description="pointing target (MANEUVER, NOMINAL)")
+    uplink_t: float | None = Field(
+        None, ge=0, description="sim s at which ground sends it (default: uploaded before the first step)"
+    )
 
 
 class GroundParams(Section):

@@ -13,7 +13,7 @@ from membrane_sil.commands import (
     validate,
 )
 
-ENTRY_KEYS = {"t", "mode", "target"}
+ENTRY_KEYS = {"t", "mode", "target", "uplink_t"}
 TARGET_KEYS = {"frame", "direction", "latitude_deg", "longitude_deg", "altitude_m"}
 
 
@@ -82,4 +82,27 @@ def parse_timeline(entries: Any) -> list[ModeRequest]:
     """Scenario `ground.timeline` -> requests with ids 1, 2, ... in file order."""
     if not isinstance(entries, list):
         raise TimelineError(f"ground.timeline: expected a list, got {entries!r}")
-    return [request_from_entry(e, i + 1, f"ground.timeline[{i}]") for i, e in enumerate(entries)]
+    requests = [request_from_entry(e, i + 1, f"ground.timeline[{i}]") for i, e in enumerate(entries)]
+    uplink_times(entries)  # checked with the rest
+    return requests
+
+
+def uplink_times(entries: list[Any]) -> list[float | None]:
+    """When ground sends each entry: None = uploaded before the first step (the default); a sim time
+    `uplink_t` < t = sent when on-board time reaches it, as a pass over a ground station (so a
+    recovery command can follow what happened, e.g. after an FDIR entry into SAFE)."""
+    out: list[float | None] = []
+    for i, e in enumerate(entries):
+        u = e.get("uplink_t") if isinstance(e, dict) else None
+        if u is None:
+            out.append(None)
+            continue
+        if not isinstance(u, (int, float)) or isinstance(u, bool) or u < 0:
+            raise TimelineError(f"ground.timeline[{i}].uplink_t: expected a sim time >= 0 s, got {u!r}")
+        if not float(u) < float(e.get("t", 0.0)):
+            raise TimelineError(
+                f"ground.timeline[{i}].uplink_t: {u} s must be before the execution time "
+                f"t = {e.get('t', 0.0)} s"
+            )
+        out.append(float(u))
+    return out

@@ -27,6 +27,20 @@ acs_node:
       mtq_residual_am2: 50.0      # MTQ telemetry vs command: absolute tolerance, A m^2 ...
       mtq_residual_fraction: 0.1  # ... plus this fraction of |command|
       mtq_residual_samples: 5     # consecutive samples beyond tolerance -> actuator fault
+      star_tracker_no_attitude_timeout_s: 1800.0  # s without a valid solution whatever the status word
+                                  # says (an ACQUIRING or excluded tracker that never recovers) -> SAFE;
+                                  # above the longest predicted exclusion in NOMINAL: the 30 deg Sun cone
+                                  # widened by the 20 deg NOMINAL may leave nadir (docs/control.md), 2 x 50
+                                  # deg of 360 per 6301 s orbit = 1750 s (docs/faults.md)
+      gyro_stuck_samples: 50      # an axis repeating one value for 50 samples (5 s at 10 Hz) -> SAFE;
+                                  # a live axis repeats with p ~ 0.3 per sample (noise 0.9 LSB): 0.3^49
+      attitude_check_threshold_deg: 5.0  # deg: estimate vs magnetometer, mean residual angle -> SAFE;
+                                  # 0 = off. Budget ~1.5 deg (hard iron, misalignment, own-field
+                                  # compensation, model; docs/faults.md), so a tracker frame error above
+                                  # ~6 deg is caught
+      attitude_check_window_s: 60.0  # s: the mean is over this window (latency <= the window)
+      clear_time_s: 30.0          # s a condition must stay false before its fault clears (hysteresis);
+                                  # SAFE is held, and leaving it refused, until then
     estimator:
       gyro_arw_rad_rts: 2.13e-05             # rad/s^0.5 sigma_v: 0.07 deg/sqrt(hr) ARW [SN] (2.036e-5) plus the
                                              # 0.004 deg/s quantisation at 10 Hz, q^2 dt/12 [SN]: rss 2.13e-5

@@ -276,7 +276,8 @@ def run(
         for ev in fdir.check(
             t_ns,
             rate,
-            [m.time_ns for m in msgs if m.sensor == "gyro"],
+            [(m.time_ns, np.asarray(m.value["angular_velocity"], float)) for m in msgs if m.sensor == "gyro"],
+            [m.time_ns for m in msgs if m.sensor == "star_tracker" and m.value["valid"]],
             [m.time_ns for m in msgs if m.sensor == "star_tracker" and m.value["valid"]],
             [],
             np.zeros(3),

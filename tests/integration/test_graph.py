@@ -293,19 +293,56 @@ def test_injected_faults_go_safe_with_the_reason_and_ground_recovers(tmp_path: P
         " duration_s: 50.0}]\n"
         "acs: {fdir: {star_tracker_timeout_s: 20.0}}\n"
         "sensors: {faults: [{t: 250.0, sensor: star_tracker, fault: 'off', duration_s: 60.0}]}\n"
-        "ground: {timeline: [{t: 0.0, mode: NOMINAL}, {t: 200.0, mode: NOMINAL},"
-        " {t: 400.0, mode: NOMINAL}]}\n"
+        "ground: {timeline: [{t: 0.0, mode: NOMINAL}, {t: 120.0, mode: NOMINAL},"
+        " {t: 200.0, mode: NOMINAL, uplink_t: 190.0}, {t: 290.0, mode: NOMINAL, uplink_t: 280.0},"
+        " {t: 400.0, mode: NOMINAL, uplink_t: 390.0}]}\n"
     )
     rc, output, s = sil_run(tmp_path / "run", ros_domain, scenario=scenario)
     assert rc == 0, output
-    modes = [
-        (e["t"], e["mode"], e["reason"])
-        for e in map(json.loads, (tmp_path / "run" / "ground_telemetry.jsonl").read_text().splitlines())
-        if e["event"] == "mode"
-    ]
+    events = [json.loads(x) for x in (tmp_path / "run" / "ground_telemetry.jsonl").read_text().splitlines()]
+    modes = [(e["t"], e["mode"], e["reason"]) for e in events if e["event"] == "mode"]
     assert [m for _, m, _ in modes] == ["NOMINAL", "SAFE", "NOMINAL", "SAFE", "NOMINAL"]
     assert modes[1][2].startswith("FDIR: actuator fault: MTQ y axis") and 100.0 <= modes[1][0] <= 101.0
-    assert modes[2][2] == "ground command 2" and modes[2][0] == 200.0
+    assert modes[2][2] == "ground command 3" and modes[2][0] == 200.0  # sent after the fault had cleared
     assert modes[3][2].startswith("FDIR: star tracker lost") and 269.0 <= modes[3][0] <= 272.0
-    assert modes[4][2] == "ground command 3" and modes[4][0] == 400.0
+    assert modes[4][2] == "ground command 5" and modes[4][0] == 400.0
+    acks = {e["command_id"]: e for e in events if e["event"] == "ack" and not e["accepted"]}
+    assert set(acks) == {2, 4}
+    # command 2, queued at t = 0 for 120 s, would have left the SAFE FDIR entered at 100 s: cancelled
+    assert acks[2]["reason"].startswith("cancelled: FDIR entered SAFE at t=100.") and acks[2]["t"] < 101.0
+    # command 4 comes due while the tracker is still off (250-310 s): refused, SAFE held
+    assert "refused: FDIR holds SAFE" in acks[4]["reason"] and "star tracker lost" in acks[4]["reason"]
     assert s["final_mode"] == "NOMINAL" and s["fdir_events"] == 2
+
+
+def test_a_killed_runner_leaves_a_bag_that_report_and_replay_recover(tmp_path: Path, ros_domain: int) -> None:
+    """SIGKILL of `sil run` itself: its nodes die with it (PR_SET_PDEATHSIG), the MCAP file ends inside
+    the data section. `sil report` recovers it up to the last complete 1 MiB chunk and says so; the
+    flight-software re-run on the recovered part is identical."""
+    out = tmp_path / "killed"
+    p = _start(out, ros_domain)
+    _wait_stepping(out)
+    mcap = out / "bag" / "bag.mcap"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (not mcap.exists() or mcap.stat().st_size < 2.5 * 2**20):
+        time.sleep(0.2)  # at least two complete chunks on disk
+    pids = child_pids_with(str(out / "params"))
+    p.kill()
+    p.communicate(timeout=30)
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and any(Path(f"/proc/{pid}").exists() for pid in pids):
+        time.sleep(0.2)
+    assert not any(Path(f"/proc/{pid}").exists() for pid in pids), "nodes outlived the runner"
+    assert not (out / "summary.json").exists() and not (out / "bag" / "metadata.yaml").exists()
+
+    r = subprocess.run(sil_command("report", str(out)), capture_output=True, text=True, timeout=600, cwd=ROOT)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "recovered a cut bag" in r.stderr and "complete chunks, up to t = " in r.stderr
+    assert (out / "bag.cut" / "bag.mcap").is_file() and (out / "report" / "report.html").is_file()
+    counts = topic_counts(out / "bag")
+    assert counts["/truth/state"] > 100
+    assert len(messages(out / "bag", "/truth/state")) == counts["/truth/state"]
+    r = subprocess.run(
+        sil_command("replay", str(out), "--acs"), capture_output=True, text=True, timeout=600, cwd=ROOT
+    )
+    assert r.returncode == 0 and "identical" in r.stdout, r.stdout + r.stderr

@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from ground_node.timeline import TimelineError, parse_timeline
+from ground_node.timeline import TimelineError, parse_timeline, uplink_times
 from membrane_sil.commands import (
     MANEUVER,
     NOMINAL,
@@ -49,6 +49,8 @@ def test_timeline_parsing() -> None:
     assert [r.command_id for r in reqs] == [1, 2]
     assert reqs[0].mode == MANEUVER and reqs[0].target_frame == TARGET_ORBIT and reqs[0].execute_at_s == 10.0
     assert reqs[1].mode == NOMINAL
+    entries = [{"t": 0, "mode": "NOMINAL"}, {"t": 300, "mode": "NOMINAL", "uplink_t": 290}]
+    assert uplink_times(entries) == [None, 290.0]
 
 
 @pytest.mark.parametrize(
@@ -63,6 +65,8 @@ def test_timeline_parsing() -> None:
             "not a unit vector",
         ),
         ({"t": 1, "mode": "MANEUVER", "target": {"frame": "eci", "direction": [0, 1]}}, "expected 3 numbers"),
+        ({"t": 100, "mode": "NOMINAL", "uplink_t": 100}, "uplink_t: 100 s must be before the execution time"),
+        ({"t": 100, "mode": "NOMINAL", "uplink_t": -1}, "ground.timeline[0].uplink_t: expected a sim time"),
     ],
 )
 def test_bad_timeline_entries(entry: dict, fragment: str) -> None:
