@@ -82,8 +82,22 @@ def run_dir_name(seed: int) -> str:
     return f"seed_{seed:04d}"
 
 
-def campaign_sha256(scenario_yaml: str) -> str:
-    return hashlib.sha256(scenario_yaml.encode()).hexdigest()
+CODE_PACKAGES = ("membrane_sil", "sil", "sim_node", "sensors_node", "acs_node", "ground_node")
+
+
+def code_sha256() -> str:
+    """The software the runs run: every .py and .yaml of the project's packages (names and bytes), and
+    the message definitions. Two runs of one campaign ran the same code."""
+    from membrane_sil.startup_cache import hash_files
+
+    root = Path(__file__).resolve().parent.parent
+    files = [f for pkg in CODE_PACKAGES for ext in ("*.py", "*.yaml") for f in (root / pkg).rglob(ext)]
+    files += list((root / "ros_ws" / "src").rglob("*.msg")) + list((root / "ros_ws" / "src").rglob("*.srv"))
+    return hash_files(files, root)
+
+
+def campaign_sha256(scenario_yaml: str, code: str) -> str:
+    return hashlib.sha256(f"{scenario_yaml}\0{code}".encode()).hexdigest()
 
 
 def _die_with_parent() -> None:  # in the child, before exec: SIGTERM when the worker thread's process dies
@@ -213,7 +227,7 @@ def prepare(args: argparse.Namespace) -> tuple[Any, Criteria, list[RunSpec], str
         criteria = parse_criteria(base.data["criteria"])
     except (DispersionError, CriteriaError) as e:
         raise CampaignError(str(e)) from e
-    sha = campaign_sha256(base.to_yaml() + json.dumps(sorted(args.set)))
+    sha = campaign_sha256(base.to_yaml() + json.dumps(sorted(args.set)), code_sha256())
     out = Path(args.out).resolve()
     seeds = range(args.first_seed, args.first_seed + args.runs)
     specs = []
@@ -247,6 +261,12 @@ def check_folder(out: Path, sha: str, resume: bool) -> None:
             old = json.loads(manifest.read_text())
         except json.JSONDecodeError:
             raise CampaignError(f"{manifest} is not a campaign manifest; choose another --out") from None
+        code, old_code = code_sha256(), str(old.get("code_sha256"))
+        if old.get("campaign_sha256") != sha and old.get("code_sha256") not in (None, code):
+            raise CampaignError(
+                f"{out} holds runs of other code (code hash {old_code[:12]}, now {code[:12]}): "
+                "every run of a campaign runs one version; choose another --out"
+            )
         if old.get("campaign_sha256") != sha:
             raise CampaignError(
                 f"{out} holds runs of another campaign (scenario {old.get('scenario')!r}, hash "
@@ -330,6 +350,7 @@ def main(argv: list[str] | None = None) -> int:
                 "scenario": base.name,
                 "scenario_file": args.scenario,
                 "campaign_sha256": sha,
+                "code_sha256": code_sha256(),
                 "sets": args.set,
                 "dispersions": base.data["dispersions"],
                 "criteria": base.data["criteria"],

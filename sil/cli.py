@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -74,12 +75,28 @@ def _cmd_check(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bag_of(path: str) -> str:
+    """A run folder or its bag folder -> the bag folder."""
+    p = Path(path)
+    return str(p / "bag") if (p / "bag").is_dir() and not (p / "metadata.yaml").is_file() else str(p)
+
+
+def _recover_if_cut(bag: str, prog: str) -> None:
+    """A bag whose recording was cut (the recorder killed) is rewritten up to its last complete chunk."""
+    from sil.bag_recovery import needs_recovery, recover_bag
+
+    if needs_recovery(Path(bag)):
+        print(f"{prog}: {bag}: {recover_bag(bag).text()}", file=sys.stderr)
+
+
 def _cmd_report(args: argparse.Namespace) -> int:
+    from sil.bag import BagError
     from sil.report import make_report
 
     try:
+        _recover_if_cut(str(Path(args.run_dir) / "bag"), "sil report")
         path = make_report(args.run_dir)
-    except (FileNotFoundError, ValueError) as e:
+    except (FileNotFoundError, ValueError, BagError) as e:
         print(f"sil report: {e}", file=sys.stderr)
         return 2
     print(f"sil report: {path}")
@@ -87,6 +104,14 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_replay(args: argparse.Namespace) -> int:
+    from sil.bag import BagError
+
+    args.bag = _bag_of(args.bag)
+    try:
+        _recover_if_cut(args.bag, "sil replay")
+    except BagError as e:
+        print(f"sil replay: {e}", file=sys.stderr)
+        return 2
     if args.acs:
         from sil.fsw_replay import replay_acs
 
@@ -212,7 +237,7 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument("-v", "--verbose", action="store_true", help="print the merged scenario")
     check.set_defaults(func=_cmd_check)
     rep = sub.add_parser("replay", help="republish a bag at its recorded timing, or re-run the ACS on it")
-    rep.add_argument("bag", help="bag directory (DIR/bag of a run)")
+    rep.add_argument("bag", help="a run folder or its bag folder (DIR or DIR/bag)")
     rep.add_argument("--rate", type=float, default=1.0, help="speed factor (default 1.0)")
     rep.add_argument("--topics", nargs="+", help="only these topics")
     rep.add_argument("--clock", action="store_true", help="also publish /clock from the bag stamps")
