@@ -1,9 +1,11 @@
 # A star-tracker frame error: from 300 s to 900 s the tracker reports its attitude rotated by 10 deg
-# about its x axis (a wrong star identification, a mounting shift). The filter follows the tracker;
-# the attitude check (the estimate against the raw magnetometer, docs/faults.md) must see it and FDIR
-# must hold SAFE until the error is gone; ground sends NOMINAL at 1100 s, after it has cleared.
+# about its x axis (a wrong star identification, a mounting shift). Ground tries NOMINAL during the
+# fault (it must be refused) and at 1100 s, after it. Measured (docs/faults.md "Measured"): the MEKF's
+# NIS monitor trips at 302.1 s (SAFE), the 600 s command is refused; but the filter keeps diverging and
+# re-initialising every 0.5-10 s to the end of the run, also after the tracker is right again at 900 s,
+# so FDIR holds SAFE and the 1100 s command is refused too: an open finding of the estimator.
 name: fault_tracker_bias_step
-description: Star tracker frame error of 10 deg from 300 s to 900 s in NOMINAL; the attitude check trips, ground recovers.
+description: Star tracker frame error of 10 deg from 300 s to 900 s in NOMINAL; FDIR holds SAFE, ground commands refused.
 duration_s: 1200.0
 seed: 1
 orbit:
@@ -16,7 +18,7 @@ ground:
   timeline:
     - {t: 0.0, mode: NOMINAL}
     - {t: 600.0, mode: NOMINAL, uplink_t: 590.0}     # during the fault: refused, SAFE held
-    - {t: 1100.0, mode: NOMINAL, uplink_t: 1090.0}   # after it has cleared: executed
+    - {t: 1100.0, mode: NOMINAL, uplink_t: 1090.0}   # after the fault
 sensors:
   gps:
     power_on_s: -60.0         # steady operations: the receiver has tracked since before t = 0 (fix at t = 0)
