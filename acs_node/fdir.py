@@ -220,11 +220,11 @@ class Fdir:
             if na > 0.0 and nb > 0.0 and math.isfinite(na) and math.isfinite(nb):
                 cos = max(-1.0, min(1.0, float(a @ b) / (na * nb)))
                 self.residuals_deg.append((now_ns, math.degrees(math.acos(cos))))
-        else:
-            self.residuals_deg.clear()  # no estimate or no field: start the window again
+        # no estimate or no sample this step: nothing added (a filter that keeps re-initialising is
+        # still judged on the samples it does give)
         while self.residuals_deg and self.residuals_deg[0][0] <= now_ns - window_ns:
             self.residuals_deg.popleft()
-        full = bool(self.residuals_deg) and now_ns - self.residuals_deg[0][0] >= 0.9 * window_ns
+        full = len(self.residuals_deg) >= 10 and now_ns - self.residuals_deg[0][0] >= 0.9 * window_ns
         mean = float(np.mean([r for _, r in self.residuals_deg])) if self.residuals_deg else 0.0
         self._update(
             now_ns,

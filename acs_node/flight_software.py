@@ -131,6 +131,7 @@ class FlightSoftware:
         self.fdir = Fdir(params["fdir"])
         self.b_last: FloatArray | None = None
         self.b_raw_last: FloatArray | None = None
+        self.b_raw_stamp: int | None = None
         self.camera: tuple[FloatArray, FloatArray] | None = None
         # On-board actuation timing (lockstep.actuation_delay_steps d): the command computed in cycle k
         # acts over [t_k+d, t_k+d+1]. The command in force over the step that just ended is the one
@@ -184,6 +185,7 @@ class FlightSoftware:
         if magnetometer:
             self.b_last = magnetometer[-1][1] - own
         self.b_raw_last = self.b_last if magnetometer else None  # this step's sample only
+        self.b_raw_stamp = int(magnetometer[-1][0]) if magnetometer else None
         for _, indices, displacement, valid in frame.samples["membrane_camera"]:
             if valid:
                 self.camera = (np.asarray(indices), np.asarray(displacement))
@@ -214,9 +216,10 @@ class FlightSoftware:
     ) -> AttitudeCheckInput:
         """The magnetometer (own fields removed) and the on-board field at the estimated position seen
         through the estimate: an attitude measurement the star tracker does not enter."""
-        if q is None or r is None or self.b_raw_last is None:
+        ref = self.estimator.last_field_reference  # the estimator's own evaluation at this sample
+        if q is None or r is None or self.b_raw_last is None or ref is None or ref[0] != self.b_raw_stamp:
             return AttitudeCheckInput(None, None)
-        predicted = Q.rotate(Q.conjugate(q), self.estimator.field.field_eci(r, now_s))
+        predicted = Q.rotate(Q.conjugate(q), ref[1])
         return AttitudeCheckInput(self.b_raw_last, np.asarray(predicted, dtype=float))
 
     # -- targets --------------------------------------------------------------------------------

@@ -93,6 +93,7 @@ class _Event:
 class AttitudeEstimator:
     def __init__(self, params: dict[str, Any] | None = None, epoch_utc: str = "2026-03-20T12:00:00") -> None:
         """`epoch_utc`: UTC of on-board time 0 (the IGRF model's Earth rotation and coefficients)."""
+        self.last_field_reference: tuple[int, FloatArray] | None = None  # (stamp, on-board B_eci)
         p = default_params() | dict(params or {})
         self.params = p
         self.filter = Mekf(float(p["gyro_arw_rad_rts"]), float(p["gyro_rrw_rad_s15"]))
@@ -261,6 +262,7 @@ class AttitudeEstimator:
         if rv is None:
             return
         b_ref = self.field.field_eci(rv[0], t_ns * 1e-9)
+        self.last_field_reference = (int(t_ns), b_ref)  # FDIR's attitude check reuses it
         b_pred = self.filter.predicted_body(b_ref)
         if self.valid and self.tracker_active(int(t_ns)):  # learn only on star-tracker attitude
             att_sigma = math.sqrt(max(0.0, float(np.trace(self.filter.P[0:3, 0:3]))) / 3.0)

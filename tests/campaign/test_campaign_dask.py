@@ -1,7 +1,7 @@
 """`sil campaign` on Dask distributed, through real `sil run`s (stand-in plant, 8 s each): a scheduler
 and two workers started with the `dask` CLI on 127.0.0.1, one worker SIGKILLed while its run is in
-progress (the run is re-done on the other), rows as they arrive, resume, stale-folder refusal, and
-the same draws for the same seed."""
+progress (the run is re-done on the other), rows as they arrive, resume, stale-folder refusal. (The
+same draws for the same seed in any campaign: tests/campaign/test_dispersions.py.)"""
 
 from __future__ import annotations
 
@@ -169,25 +169,6 @@ def test_campaign_on_dask_survives_a_killed_worker_and_resumes(
     rows5 = json.loads((out / "campaign_rows.json").read_text())
     assert rows5[:4] == [r | {"attempts": by_seed[r["seed"]]["attempts"]} for r in rows]
     assert [a["seed"] for a in _attempts(out)].count(5) == 1
-
-    # a fresh folder draws the same values for the same seed (local cluster, one worker)
-    other = tmp_path / "mc2"
-    p = _campaign(
-        scenario,
-        other,
-        "--runs",
-        "1",
-        "--first-seed",
-        "3",
-        "--workers",
-        "1",
-        "--set",
-        "criteria.success_probability=0.01",
-    )
-    assert p.returncode == 0, p.stdout + p.stderr
-    again = json.loads((other / "campaign_rows.json").read_text())[0]
-    assert again["initial.tilt_deg"] == by_seed[3]["initial.tilt_deg"]
-    assert again["knowledge.hub_inertia_fraction"] == by_seed[3]["knowledge.hub_inertia_fraction"]
 
 
 def test_bad_campaign_input_is_refused_before_anything_runs(tmp_path: Path) -> None:

@@ -125,6 +125,7 @@ def test_case3_statistics_300s() -> None:
     assert f["f_peak"] == r["f_peak"]
 
 
+@pytest.mark.acceptance  # 200-260 s of one worker: with the long runs in `make acceptance`
 def test_case2_hub_driven_corner_600s() -> None:
     """Table 4-5 Case 2 (m_bx = 200 A m^2, no current): the MTQ drives the membrane through the hub,
     and the corner response depends on the in-plane stretching that out-of-plane deflection
