@@ -112,6 +112,7 @@ def test_earth_pointing_statistics_300s() -> None:
     assert f["f_peak"] == r["f_peak"]
 
 
+@pytest.mark.acceptance  # 90-150 s of a worker: with the long runs in `make acceptance`
 def test_case3_statistics_300s() -> None:
     """Table 4-5 Case 3 (I = 1 A), chaotic. Measured (leapfrog, 3 runs at 5.56e-4 s; 0.337 m at
     5e-4 s): corner max 0.332-0.347 m, RMS 0.1598-0.1608 m, tilt max 10.0112 deg, mean
