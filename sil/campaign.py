@@ -26,6 +26,7 @@ import contextlib
 import csv
 import ctypes
 import fcntl
+import functools
 import hashlib
 import json
 import os
@@ -85,6 +86,7 @@ def run_dir_name(seed: int) -> str:
 CODE_PACKAGES = ("membrane_sil", "sil", "sim_node", "sensors_node", "acs_node", "ground_node")
 
 
+@functools.cache
 def code_sha256() -> str:
     """The software the runs run: every .py and .yaml of the project's packages (names and bytes), and
     the message definitions. Two runs of one campaign ran the same code."""
