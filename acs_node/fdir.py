@@ -19,10 +19,19 @@ anything left it, and ground commands that would leave SAFE are refused with the
 - mtq:              MTQ telemetry differs from the command in force by more than `mtq_residual_am2` +
                     `mtq_residual_fraction` |command| on an axis for `mtq_residual_samples` samples
 - estimator:        the attitude filter reports divergence
+- loop:             a membrane loop's current telemetry differs from the command in force by more
+                    than `loop_residual_a` + `loop_residual_fraction` |command| for `loop_residual_samples`
 - attitude_check:   the estimate disagrees with an independent measurement: the mean, over
                     `attitude_check_window_s`, of the angle between the magnetometer's field (own fields
                     removed, not the filter's calibration) and the on-board field model rotated into the
                     body by the estimate exceeds `attitude_check_threshold_deg` (0: off)
+
+Warnings (FDIR level 1: the unit's bad data are isolated, the mode is kept; docs/faults.md):
+
+- gps:              no accepted GPS fix for `gps_timeout_s` after the first one (the orbit is propagated
+                    on board meanwhile)
+- gps_fix:          a fix was rejected by the orbit-consistency gate (estimation/orbit.py)
+- magnetometer:     a sample was rejected by the field-magnitude check (estimation/estimator.py)
 """
 
 from __future__ import annotations
@@ -37,6 +46,7 @@ from numpy.typing import NDArray
 
 FloatArray = NDArray[np.float64]
 AXIS = "xyz"
+WARNINGS = ("gps", "gps_fix", "magnetometer")  # level 1: reported, the mode is kept
 
 
 @dataclass
@@ -79,6 +89,18 @@ class AttitudeCheckInput:
 
 
 @dataclass
+class UnitChecks:
+    """What the flight software's own measurement checks found at one step (level-1 monitors) and the
+    loop-current telemetry."""
+
+    gps_fix_age_s: float | None = None  # age of the newest accepted fix (None: no fix yet)
+    gps_rejection: str = ""  # "" or why this step's fix was rejected
+    magnetometer_rejection: str = ""  # "" or why this step's sample was rejected
+    loop_telemetry: list[FloatArray] = field(default_factory=list)  # A, this step's samples
+    loop_command_in_force: FloatArray | None = None  # A
+
+
+@dataclass
 class Fdir:
     p: dict[str, Any]
     monitors: dict[str, Monitor] = field(default_factory=dict)
@@ -87,23 +109,40 @@ class Fdir:
     last_star_ns: int | None = None  # last valid or explained sample
     last_star_valid_ns: int | None = None
     mtq_count: FloatArray = field(default_factory=lambda: np.zeros(3, dtype=int))
+    loop_count: FloatArray | None = None
+    warnings: list[str] = field(default_factory=list)  # level-1 events of the last check
     gyro_last: FloatArray | None = None
     gyro_repeats: FloatArray = field(default_factory=lambda: np.zeros(3, dtype=int))
     residuals_deg: deque[tuple[int, float]] = field(default_factory=deque)
 
     def __post_init__(self) -> None:
         clear_ns = round(float(self.p["clear_time_s"]) * 1e9)
-        names = ("rate", "gyro_silent", "gyro_stuck", "star_tracker", "mtq", "estimator", "attitude_check")
+        names = (
+            "rate",
+            "gyro_silent",
+            "gyro_stuck",
+            "star_tracker",
+            "mtq",
+            "loop",
+            "estimator",
+            "attitude_check",
+            *WARNINGS,
+        )
         self.monitors = {n: Monitor(n, clear_ns) for n in names}
 
     @property
     def active(self) -> dict[str, str]:
-        """The active faults: monitor name -> reason (the reason of the step it became active)."""
-        return {n: m.reason for n, m in self.monitors.items() if m.active}
+        """The active faults that hold SAFE: monitor name -> reason (of the step it became active)."""
+        return {n: m.reason for n, m in self.monitors.items() if m.active and n not in WARNINGS}
+
+    @property
+    def active_warnings(self) -> dict[str, str]:
+        """The active level-1 warnings: monitor name -> reason."""
+        return {n: m.reason for n, m in self.monitors.items() if m.active and n in WARNINGS}
 
     def _update(self, now_ns: int, name: str, condition: bool, reason: str, events: list[str]) -> None:
         if self.monitors[name].update(now_ns, condition, reason):
-            events.append(reason)
+            (self.warnings if name in WARNINGS else events).append(reason)
 
     def check(
         self,
@@ -116,12 +155,14 @@ class Fdir:
         mtq_command_in_force: FloatArray,
         estimator_diverged: bool,
         attitude: AttitudeCheckInput | None = None,
+        units: UnitChecks | None = None,
     ) -> list[str]:
-        """Faults that became active this step (each a reason string). `gyro`: this step's samples
-        (stamp, rate); `star_alive_stamps`: tracker samples with a solution or a reported exclusion;
-        `star_solution_stamps`: those with a valid solution."""
+        """Faults that became active this step (each a reason string; level-1 warnings go to
+        `warnings`). `gyro`: this step's samples (stamp, rate); `star_alive_stamps`: tracker samples
+        with a solution or a reported exclusion; `star_solution_stamps`: those with a valid solution."""
         p = self.p
         events: list[str] = []
+        self.warnings = []
         self.first_ns = now_ns if self.first_ns is None else self.first_ns
         if gyro:
             self.last_gyro_ns = max(t for t, _ in gyro)
@@ -147,7 +188,44 @@ class Fdir:
         self._check_mtq(now_ns, mtq_telemetry, mtq_command_in_force, events)
         self._update(now_ns, "estimator", estimator_diverged, "attitude estimator diverged (NIS)", events)
         self._check_attitude(now_ns, attitude, events)
+        self._check_units(now_ns, units or UnitChecks(), events)
         return events
+
+    def _check_units(self, now_ns: int, u: UnitChecks, events: list[str]) -> None:
+        age, timeout = u.gps_fix_age_s, float(self.p["gps_timeout_s"])
+        self._update(
+            now_ns,
+            "gps",
+            age is not None and age > timeout,
+            f"GPS: no accepted fix for {age or 0.0:.0f} s, orbit propagated on board",
+            events,
+        )
+        self._update(now_ns, "gps_fix", bool(u.gps_rejection), f"GPS: {u.gps_rejection}", events)
+        self._update(
+            now_ns,
+            "magnetometer",
+            bool(u.magnetometer_rejection),
+            f"magnetometer: {u.magnetometer_rejection}",
+            events,
+        )
+        if not u.loop_telemetry or u.loop_command_in_force is None:
+            return
+        p = self.p
+        i_meas, i_cmd = np.asarray(u.loop_telemetry[-1], dtype=float), np.asarray(u.loop_command_in_force)
+        if i_meas.shape != i_cmd.shape:
+            return
+        if self.loop_count is None or self.loop_count.shape != i_cmd.shape:
+            self.loop_count = np.zeros(i_cmd.shape, dtype=int)
+        tol = float(p["loop_residual_a"]) + float(p["loop_residual_fraction"]) * np.abs(i_cmd)
+        self.loop_count = np.where(np.abs(i_meas - i_cmd) > tol, self.loop_count + 1, 0)
+        tripped = self.loop_count >= int(p["loop_residual_samples"])
+        k = int(np.argmax(tripped))
+        reason = (
+            f"actuator fault: loop {k} commanded {i_cmd[k]:.2f} A, measured {i_meas[k]:.2f} A"
+            if tripped.any()
+            else ""
+        )
+        self._update(now_ns, "loop", bool(tripped.any()), reason, events)
 
     def _check_gyro_stuck(self, now_ns: int, rates: list[FloatArray], events: list[str]) -> None:
         n = int(self.p["gyro_stuck_samples"])

@@ -24,7 +24,7 @@ from acs_node.control.controller import Controllers
 from acs_node.control.law import ControlInput
 from acs_node.estimation.estimator import AttitudeEstimator
 from acs_node.estimation.mag_calibration import own_field
-from acs_node.fdir import AttitudeCheckInput, Fdir
+from acs_node.fdir import AttitudeCheckInput, Fdir, UnitChecks
 from acs_node.mode_manager import Ack, ModeManager
 from acs_node.vehicle import load_vehicle, magnetometer_compensation, model_params
 from membrane_sil import astro
@@ -94,6 +94,10 @@ class ControlOutput:
     # estimator events that are not faults (star-tracker re-acquisition after an outage): count, last text
     estimator_reacquisitions: int = 0
     estimator_event: str = ""
+    # FDIR level-1 warnings (a unit's data isolated, the mode kept): count, the newest, the active ones
+    fdir_warnings: int = 0
+    last_fdir_warning: str = ""
+    active_faults: list[str] = field(default_factory=list)  # monitor names, faults and warnings
 
 
 class FlightSoftware:
@@ -142,6 +146,8 @@ class FlightSoftware:
             maxlen=self.actuation_delay_steps + 1,
         )
         self.saturation_time_s = 0.0
+        self.fdir_warnings = 0
+        self.last_fdir_warning = ""
         self.epoch_jd = astro.parse_epoch(epoch_utc)
         self.now_s = 0.0
 
@@ -259,8 +265,9 @@ class FlightSoftware:
     def step(self, frame: SensorFrame) -> ControlOutput:
         now_s = self.now_s = frame.time_ns * 1e-9
         acks = self.modes.due(now_s)
-        self._feed(frame)
         est = self.estimator
+        gps_rejected, mag_rejected = est.orbit.rejections, est.magnetometer_rejections
+        self._feed(frame)
         valid = bool(est.valid)
         q = est.attitude_eci if valid else None
         gyro = frame.samples["gyro"]
@@ -278,8 +285,22 @@ class FlightSoftware:
             self.mtq_in_force,
             estimator_diverged=bool(est.diverged),
             attitude=self._attitude_check_input(q, r, now_s),
+            units=UnitChecks(
+                gps_fix_age_s=None
+                if est.orbit.last_fix_ns is None
+                else 1e-9 * (frame.time_ns - est.orbit.last_fix_ns),
+                gps_rejection=est.orbit.last_rejection if est.orbit.rejections > gps_rejected else "",
+                magnetometer_rejection=est.magnetometer_rejection
+                if est.magnetometer_rejections > mag_rejected
+                else "",
+                loop_telemetry=[i for _, i in frame.samples["loop_telemetry"]],
+                loop_command_in_force=self.currents_in_force,
+            ),
         ):
             acks += self.modes.fdir(event, now_s)
+        self.fdir_warnings += len(self.fdir.warnings)
+        if self.fdir.warnings:
+            self.last_fdir_warning = self.fdir.warnings[-1]
         acks += self.modes.hold(self.fdir.active, now_s)
 
         target = self._target_eci(r, v)
@@ -359,6 +380,9 @@ class FlightSoftware:
             acks=acks,
             estimator_reacquisitions=int(est.reacquisitions),
             estimator_event=est.last_event,
+            fdir_warnings=self.fdir_warnings,
+            last_fdir_warning=self.last_fdir_warning,
+            active_faults=sorted(self.fdir.active) + sorted(self.fdir.active_warnings),
         )
 
     def _limit(self, dipole: FloatArray, currents: FloatArray) -> tuple[FloatArray, FloatArray, bool]:

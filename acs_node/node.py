@@ -92,6 +92,8 @@ class AcsNode:
         s.fdir_events, s.last_fdir_event = out.fdir_events, out.last_fdir_event
         s.rejected_commands = out.rejected_commands
         s.estimator_reacquisitions, s.last_estimator_event = out.estimator_reacquisitions, out.estimator_event
+        s.fdir_warnings, s.last_fdir_warning = out.fdir_warnings, out.last_fdir_warning
+        s.active_faults = ",".join(out.active_faults)
         self.endpoints.pubs["/acs/status"].publish(s)
         e = self._est
         rosnode.stamp(e.header, out.time_ns)

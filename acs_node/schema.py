@@ -52,6 +52,14 @@ class Fdir(Section):
         "estimate vs magnetometer: mean residual angle that declares a fault (0 = off)", "deg", ge=0
     )
     attitude_check_window_s: float = key("window of the attitude check's mean", "s", gt=0)
+    loop_residual_a: float = key("loop-current telemetry vs command: absolute tolerance", "A", ge=0)
+    loop_residual_fraction: float = key(
+        "loop-current telemetry vs command: tolerance as a fraction of |command|", "", ge=0
+    )
+    loop_residual_samples: int = key(
+        "consecutive loop-current samples beyond tolerance that declare an actuator fault", "", ge=1
+    )
+    gps_timeout_s: float = key("no accepted GPS fix for this long: warning (mode kept)", "s", gt=0)
     clear_time_s: float = key("time a condition must stay false before its fault clears", "s", ge=0)
 
 
@@ -101,6 +109,9 @@ class Estimator(Section):
         "inconsistent returning solutions for this long count as divergence", "s", gt=0
     )
     reset_keeps_bias: bool = key("keep the bias estimate across a reset", "")
+    reset_calibration_gate_sigma: float = key(
+        "a reset keeps the gyro calibration only within this many prior sigmas (0: always)", "", ge=0
+    )
     history_s: float = key("input history kept for late measurements", "s", gt=0)
     nis_log_length: int = key("entries kept in the NIS log", "", ge=1)
     field_dipole_moment_a_m2: float = key("on-board field model: |m_E|", "A m^2", gt=0)
@@ -111,6 +122,15 @@ class Estimator(Section):
     orbit_mu_m3ps2: float = key("on-board orbit propagation: G M_E", "m^3/s^2", gt=0)
     orbit_step_s: float = key("maximum RK4 step of the on-board orbit propagation", "s", gt=0)
     orbit_max_age_s: float = key("a GPS fix is propagated at most this long", "s", gt=0)
+    gps_gate_m: float = key("orbit-consistency gate of a GPS fix (0 = off)", "m", ge=0)
+    gps_gate_velocity_mps: float = key("growth of the GPS gate with the held fix's age", "m/s", ge=0)
+    gps_gate_accel_mps2: float = key("unmodelled acceleration in the GPS gate", "m/s^2", ge=0)
+    gps_max_rejections: int = key(
+        "consecutive rejected GPS fixes after which the receiver is believed", "", ge=0
+    )
+    magnetometer_magnitude_gate_t: float = key(
+        "field-magnitude check: |b| vs the model's |B| beyond this rejects the sample (0 = off)", "T", ge=0
+    )
 
 
 class ControlLimits(Section):

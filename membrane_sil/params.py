@@ -36,6 +36,11 @@ Loader.add_implicit_resolver(
 )
 
 
+def is_number(x: Any) -> bool:
+    """An int or float from a parsed file, not a bool (YAML's true is an int to isinstance)."""
+    return isinstance(x, (int, float)) and not isinstance(x, bool)
+
+
 def parse_yaml(text: str) -> Any:
     return yaml.load(text, Loader=Loader)
 

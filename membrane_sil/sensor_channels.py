@@ -141,6 +141,15 @@ def _mtq_from(m: Any) -> tuple[Any, ...]:
     return (_v(m.vector),)  # measured dipole (3,) A m^2 body
 
 
+# -- loop-current telemetry ------------------------------------------------------------------------
+def _loop_to(v: Mapping[str, Any], msg: Any) -> None:
+    msg.current_a = [float(i) for i in v["current"]]
+
+
+def _loop_from(m: Any) -> tuple[Any, ...]:
+    return (np.asarray(m.current_a, dtype=float),)  # measured current of each loop (n,) A
+
+
 # In the sensor suite's order. Estimator ranks: with equal stamps the gyro propagates first.
 CHANNELS: tuple[SensorChannel, ...] = (
     SensorChannel("gyro", "/sensors/imu", "sensor_msgs/msg/Imu", "body", _gyro_to, _gyro_from, 0),
@@ -183,6 +192,14 @@ CHANNELS: tuple[SensorChannel, ...] = (
         "body",
         _mtq_to,
         _mtq_from,
+    ),
+    SensorChannel(
+        "loop_telemetry",
+        "/sensors/loop_telemetry",
+        "membrane_sil_interfaces/msg/LoopCurrentTelemetry",
+        "body",
+        _loop_to,
+        _loop_from,
     ),
 )
 

@@ -57,6 +57,12 @@ TOPICS: tuple[Topic, ...] = (
         (ACS, RECORDER),
     ),
     Topic("/sensors/mtq_telemetry", "geometry_msgs/msg/Vector3Stamped", SENSORS, (ACS, RECORDER)),
+    Topic(
+        "/sensors/loop_telemetry",
+        "membrane_sil_interfaces/msg/LoopCurrentTelemetry",
+        SENSORS,
+        (ACS, RECORDER),
+    ),
     Topic("/sensors/sync", "membrane_sil_interfaces/msg/StepSync", SENSORS, (ACS, RECORDER)),
     Topic("/acs/actuator_cmd", "membrane_sil_interfaces/msg/ActuatorCommand", ACS, (SIM, GROUND, RECORDER)),
     Topic("/acs/attitude_estimate", "membrane_sil_interfaces/msg/AttitudeEstimate", ACS, (RECORDER,)),

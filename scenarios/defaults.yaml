@@ -13,6 +13,8 @@ lockstep:
   mode: lockstep           # lockstep | free (free-running, paced at real_time_factor)
   period_s: 0.1            # control / truth step, s
   timeout_s: 10.0          # wall time sim_node waits for the command of a step before counting a miss
+  max_consecutive_misses: 3  # misses in a row that end the run, exit_status lockstep_stalled (0 = never):
+                           # a graph that stopped answering, not a late step (docs/faults.md)
   real_time_factor: 1.0    # free mode: sim seconds per wall second
   max_speed: 0.0           # lockstep mode: cap on sim seconds per wall second (0 = as fast as possible)
   startup_timeout_s: 60.0  # wall time allowed for every node to come up and match its endpoints
@@ -47,6 +49,9 @@ initial:
 
 actuator_faults: []        # plant-side actuator faults: [{t: s, actuator: mtq, axis: x|y|z, kind: stuck|off,
                            #   value_am2: A m^2 (stuck; default: the value when it began), duration_s: s}]
+                           #   or [{t: s, actuator: loop, loop: 0.., kind: stuck|off (open), value_a: A, ...}]
+process_faults: []         # graph faults sil run injects: [{t: s sim, node: sim_node|sensors_node|acs_node|
+                           #   ground_node, kind: kill|stall, duration_s: s wall (stall)}] (sil/process_faults.py)
 
 metrics:
   convergence_threshold_deg: 0.1   # convergence_time_s: first time the pointing error stays below this

@@ -1,11 +1,10 @@
 # A star-tracker frame error: from 300 s to 900 s the tracker reports its attitude rotated by 10 deg
-# about its x axis (a wrong star identification, a mounting shift). Ground tries NOMINAL during the
-# fault (it must be refused) and at 1100 s, after it. Measured (docs/faults.md "Measured"): the MEKF's
-# NIS monitor trips at 302.1 s (SAFE), the 600 s command is refused; but the filter keeps diverging and
-# re-initialising every 0.5-10 s to the end of the run, also after the tracker is right again at 900 s,
-# so FDIR holds SAFE and the 1100 s command is refused too: an open finding of the estimator.
+# about its x axis (a wrong star identification, a mounting shift). The MEKF's NIS monitor declares
+# divergence ~2 s after the step (SAFE); the filter keeps diverging while the tracker is wrong, so the
+# NOMINAL due at 600 s is refused. After 900 s a reset from the gyro-bias prior lets the filter settle
+# (docs/estimator.md "What a reset keeps"), the faults clear, and the NOMINAL at 1100 s is executed.
 name: fault_tracker_bias_step
-description: Star tracker frame error of 10 deg from 300 s to 900 s in NOMINAL; FDIR holds SAFE, ground commands refused.
+description: Star tracker frame error of 10 deg from 300 s to 900 s in NOMINAL; SAFE, refused during, ground recovers after.
 duration_s: 1200.0
 seed: 1
 orbit:

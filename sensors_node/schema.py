@@ -118,6 +118,12 @@ class MtqTelemetry(Sampling):
     range_am2: float = key("saturation per axis", "A m^2", gt=0)
 
 
+class LoopTelemetry(Sampling):
+    noise_std_a: float = key("1-sigma current-sense noise", "A", ge=0)
+    quantization_a: float = key("resolution (0 = none)", "A", ge=0)
+    range_a: float = key("saturation per loop", "A", gt=0)
+
+
 class SensorFault(Section):
     """One entry of `sensors.faults`: from `t` (for `duration_s`, or to the end) the sensor is faulty."""
 
@@ -128,6 +134,9 @@ class SensorFault(Section):
     value: Vector3 | None = Field(None, description="bias_step / spike vector, in the sensor's unit")
     velocity: Vector3 | None = Field(None, description="GPS bias_step / spike velocity vector, m/s")
     factor: float | None = Field(None, ge=0, description="noise_scale factor")
+    axis: Literal["x", "y", "z"] | None = Field(
+        None, description="stuck: only this component of the sensor's main vector (null = all)"
+    )
 
     @model_validator(mode="after")
     def _needs(self) -> SensorFault:
@@ -146,4 +155,5 @@ class SensorsParams(Section):
     membrane_camera: MembraneCamera
     sun_sensor: SunSensor
     mtq_telemetry: MtqTelemetry
+    loop_telemetry: LoopTelemetry
     faults: list[SensorFault] = key("fault timeline (docs/sensors.md)", "")

@@ -216,6 +216,12 @@ def _cmd_campaign(args: argparse.Namespace) -> int:
     return campaign(list(args.rest))
 
 
+def _cmd_faults(args: argparse.Namespace) -> int:
+    from sil.faults import main as faults
+
+    return faults(list(args.rest))
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="sil", description="membrane_sil software-in-the-loop runner")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -283,6 +289,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="SCENARIO --runs N [--out DIR] [--workers W | --scheduler A] ...",
     )
     camp.set_defaults(func=_cmd_campaign)
+    faults = sub.add_parser("faults", help="the fault matrix: run the fault scenarios, tabulate detection")
+    faults.add_argument(
+        "rest", nargs=argparse.REMAINDER, help="[SCENARIO ...] --out DIR [--reuse] [--doc FILE]"
+    )
+    faults.set_defaults(func=_cmd_faults)
     report = sub.add_parser("report", help="plots and report.html of a finished run directory")
     report.add_argument("run_dir", help="directory written by `sil run --out`")
     report.set_defaults(func=_cmd_report)
@@ -293,6 +304,8 @@ def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["validate"]:  # argparse.REMAINDER drops leading options (`sil validate --json F`)
         return int(_cmd_validate(argparse.Namespace(rest=argv[1:])))
+    if argv[:1] == ["faults"]:  # the same (`sil faults --out DIR`)
+        return int(_cmd_faults(argparse.Namespace(rest=argv[1:])))
     args = build_parser().parse_args(argv)
     return int(args.func(args))
 

@@ -31,6 +31,7 @@ from sil.cpu_affinity import (
     off_chain_cores,
     reserve_chain_core,
 )
+from sil.process_faults import ProcessFaultInjector, parse_process_faults
 from sil.scenario import Scenario
 
 NODE_MODULES = {SIM: "sim_node", SENSORS: "sensors_node", ACS: "acs_node", GROUND: "ground_node"}  # python -m
@@ -198,6 +199,7 @@ def run_scenario(
         env = graph_environment(did)
         procs: dict[str, subprocess.Popen[bytes]] = {}
         logs: dict[str, Any] = {}
+        injector: ProcessFaultInjector | None = None
         try:
             for node, module in NODE_MODULES.items():
                 logs[node] = open(out / "logs" / f"{node}.log", "wb")
@@ -220,8 +222,13 @@ def run_scenario(
                         chain_policy_batch(node, chain_core, pipelined),
                     ),
                 )
-            status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0)
+            injector = ProcessFaultInjector(
+                parse_process_faults(scn.data["process_faults"]), {n: p.pid for n, p in procs.items()}
+            )
+            status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0, injector)
         finally:
+            if injector is not None:
+                injector.resume_all()  # a stopped node must be able to take its SIGINT
             codes, usage = _stop_all(procs)
             for f in logs.values():
                 f.close()
@@ -246,6 +253,12 @@ def run_scenario(
         code = EXIT_OK if exit_status == "completed" and all(c == 0 for c in codes.values()) else EXIT_FAILED
         if exit_status == "completed" and code != EXIT_OK:
             exit_status = "completed_with_node_errors"
+        elif (
+            exit_status == "completed"
+            and scn.data["lockstep"]["mode"] == "lockstep"
+            and int(diag.get("lockstep_misses", 0)) > 0
+        ):  # steps ran on a held command: not the deterministic run that was asked for
+            exit_status, code = "completed_with_lockstep_misses", EXIT_FAILED
     final_status = recorder.status
     summary = {
         "scenario": scn.name,
@@ -261,6 +274,8 @@ def run_scenario(
         "wall_time_total_s": 0.0,  # set below, once the metrics are in
         "real_time_factor": float(diag.get("real_time_factor", 0.0)),
         "lockstep_misses": int(diag.get("lockstep_misses", 0)),
+        "lockstep_missed_steps": [int(s) for s in str(diag.get("missed_steps", "")).split(",") if s],
+        "process_faults_injected": injector.injected if injector is not None else [],
         "sim_wall_plant_s": float(diag.get("wall_plant_s", 0.0)),
         "sim_wall_waiting_for_command_s": float(diag.get("wall_waiting_s", 0.0)),
         "rejected_actuator_commands": int(diag.get("rejected_commands", 0)),
@@ -332,6 +347,7 @@ def _monitor(
     progress: bool,
     stream: TextIO,
     wall0: float,
+    injector: ProcessFaultInjector | None = None,
 ) -> tuple[str, str]:
     """Wait for the sim to finish (or a crash, or a signal). Returns (status, crashed node)."""
     bar = _Progress(stream, scn.duration_s, progress)
@@ -344,9 +360,11 @@ def _monitor(
             rc = _reap(p)
             if rc is not None and node != SIM:
                 bar.done()
-                return "node_crashed", f"{node} exited with {rc} (see logs/{node}.log)"
+                return "node_crashed", f"{node} {_exit_text(rc)} (see logs/{node}.log)"
         sim_rc = _reap(procs[SIM])
         sim_s = recorder.clock_ns * 1e-9
+        if injector is not None:
+            injector.poll(sim_s)
         if sim_s > 0 and stepping_since is None:
             stepping_since = time.monotonic()
         status = recorder.status
@@ -362,9 +380,16 @@ def _monitor(
             _wait_for(lambda: recorder.acs_output_complete(_command_per_state(scn, recorder)), ACS_WAIT_S)
             bar.done()
             if sim_rc != 0:
-                return "sim_failed", f"sim_node exited with {sim_rc} (see logs/sim_node.log)"
+                return "sim_failed", f"sim_node {_exit_text(sim_rc)} (see logs/sim_node.log)"
             return recorder.sim_diagnostics.get("exit_status", f"sim_node exit {sim_rc}"), ""
         time.sleep(0.05)
+
+
+def _exit_text(rc: int) -> str:
+    if rc < 0:
+        with contextlib.suppress(ValueError):
+            return f"killed by {signal.Signals(-rc).name}"
+    return f"exited with {rc}"
 
 
 def _command_per_state(scn: Scenario, recorder: Any) -> bool:

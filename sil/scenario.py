@@ -146,15 +146,35 @@ def _check_semantics(data: Mapping[str, Any], plant: dict[str, Any], nodes: Mapp
     from sensors_node.models.suite import parse_faults
     from sim_node.actuator_faults import ActuatorFaultError, parse_actuator_faults
 
+    duration = float(data["duration_s"])
     try:
         parse_timeline(nodes["ground"]["timeline"])
-        parse_actuator_faults(data["actuator_faults"])
+        loops = nodes.get("acs", {}).get("loop_count")
+        parsed = parse_actuator_faults(data["actuator_faults"], loops if isinstance(loops, int) else None)
+        for k, f in enumerate(parsed):
+            if f.start_s >= duration:
+                raise ScenarioError(
+                    f"actuator_faults[{k}].t: {f.start_s:g} s is not before the end of the run "
+                    f"({duration:g} s)"
+                )
     except (TimelineError, ActuatorFaultError) as e:
         raise ScenarioError(str(e)) from e
     try:
-        parse_faults(nodes["sensors"]["faults"])
+        entries = parse_faults(nodes["sensors"]["faults"])
     except ValueError as e:
         raise ScenarioError(f"sensors.{e}") from e
+    for entry in entries:
+        if entry.start_ns >= round(duration * 1e9):
+            raise ScenarioError(
+                f"sensors.faults[{entry.index}].t: {entry.start_ns * 1e-9:g} s is not before the end of "
+                f"the run ({duration:g} s)"
+            )
+    from sil.process_faults import ProcessFaultError, parse_process_faults
+
+    try:
+        parse_process_faults(data["process_faults"], duration)
+    except ProcessFaultError as e:
+        raise ScenarioError(str(e)) from e
     if data["plant_model"] == "membrane":
         _check_membrane_parameters(plant)
     from sil.knowledge import check_knowledge

@@ -62,6 +62,15 @@ class Criteria(Section):
     confidence: float = key("two-sided level of the Clopper-Pearson interval", "", gt=0, lt=1)
 
 
+class ProcessFault(Section):
+    """One entry of `process_faults` (sil/process_faults.py): a node killed or stalled by `sil run`."""
+
+    t: float = key("sim time it is injected", "s", ge=0)
+    node: Literal["sim_node", "sensors_node", "acs_node", "ground_node"] = key("the node's process", "")
+    kind: Literal["kill", "stall"] = key("SIGKILL, or SIGSTOP for duration_s then SIGCONT", "")
+    duration_s: float | None = Field(None, gt=0, description="stall length, wall-clock s")
+
+
 class ScenarioTop(RunParams):
     """Top level of a scenario file (`scenarios/defaults.yaml`), without the node sections."""
 
@@ -80,6 +89,7 @@ class ScenarioTop(RunParams):
         "",
     )
     criteria: Criteria
+    process_faults: list[ProcessFault] = key("node processes killed or stalled mid-run", "")
 
 
 NODE_SCHEMAS: dict[str, type[Section]] = {"sensors": SensorsParams, "acs": AcsParams, "ground": GroundParams}

@@ -53,6 +53,7 @@ class SimNode:
         lock = cfg["lockstep"]
         self.mode = lock["mode"]
         self.timeout_s = float(lock["timeout_s"])
+        self.max_consecutive_misses = int(lock["max_consecutive_misses"])
         self.rtf = float(lock["real_time_factor"])
         self.max_speed = float(lock["max_speed"])
         self.delay_steps = int(lock.get("actuation_delay_steps", 0))
@@ -264,6 +265,7 @@ class SimNode:
         self.wall_start = time.monotonic()
         diag_every = max(1, round(1e9 / self.period_ns))  # about once per sim second
         rc = EXIT_OK
+        consecutive = 0  # lockstep misses in a row
         try:
             while not self.stop.stop:
                 self.publish_state(self.stepper.truth())
@@ -284,11 +286,23 @@ class SimNode:
                         break
                     if cmd is None:
                         self.stepper.miss()
+                        consecutive += 1
                         self.log.warning(
                             f"lockstep miss at step {self.stepper.step}: "
                             f"no command within {self.timeout_s:g} s "
                             f"(total {self.stepper.counters.lockstep_misses})"
                         )
+                        if 0 < self.max_consecutive_misses <= consecutive:
+                            self.exit_status = "lockstep_stalled"
+                            self.exit_detail = (
+                                f"no ACS command for {consecutive} consecutive steps "
+                                f"({consecutive * self.timeout_s:g} s), steps "
+                                f"{self.stepper.step - consecutive + 1}-{self.stepper.step}"
+                            )
+                            self.log.error(f"stopping the run: {self.exit_detail}")
+                            break
+                    else:
+                        consecutive = 0
                 else:
                     self._pace(self.stepper.step * self.period_ns, self.rtf)
                     self.executor.spin_once(timeout_sec=0.0)

@@ -30,6 +30,9 @@ class Lockstep(Section):
     mode: Literal["lockstep", "free"] = key("lockstep, or free-running paced at real_time_factor", "")
     period_s: float = key("control / truth step", "s", ge=1e-3, le=10.0)
     timeout_s: float = key("wall time sim_node waits for a step's command before counting a miss", "s", gt=0)
+    max_consecutive_misses: int = key(
+        "misses in a row that end the run as lockstep_stalled (0 = never)", "steps", ge=0
+    )
     real_time_factor: float = key("free mode: sim seconds per wall second", "", gt=0)
     max_speed: float = key("lockstep mode: cap on sim seconds per wall second (0 = unlimited)", "", ge=0)
     startup_timeout_s: float = key("wall time for every node to come up and match its endpoints", "s", gt=0)
@@ -82,13 +85,15 @@ class Initial(Section):
 
 
 class ActuatorFault(Section):
-    """One plant-side actuator fault: what the coil really does, whatever the ACS commands."""
+    """One plant-side actuator fault: what the coil or loop really does, whatever the ACS commands."""
 
     t: float = key("start time", "s", ge=0)
-    actuator: Literal["mtq"] = Field("mtq", description="faulty actuator")
-    axis: Literal["x", "y", "z"] = key("MTQ axis", "")
-    kind: Literal["stuck", "off"] = key("stuck at value_am2, or producing nothing", "")
+    actuator: Literal["mtq", "loop"] = Field("mtq", description="faulty actuator")
+    axis: Literal["x", "y", "z"] | None = Field(None, description="MTQ axis (mtq faults)")
+    loop: int | None = Field(None, ge=0, description="loop index (loop faults)")
+    kind: Literal["stuck", "off"] = key("stuck at its value, or producing nothing (a loop: open)", "")
     value_am2: float | None = Field(None, description="stuck dipole, A m^2 (null = the value when it began)")
+    value_a: float | None = Field(None, description="stuck loop current, A (null = the value when it began)")
     duration_s: float | None = Field(None, gt=0, description="how long, s (null = to the end)")
 
 

@@ -87,7 +87,8 @@ class Stepper:
             self.counters.missed_steps.append(self.step)
 
     def advance(self) -> None:
-        dipole = self.faults.apply(self.time_of(self.step), self.applied.mtq_dipole_body)
-        self.produced = ActuatorInput(dipole, self.applied.loop_currents)
+        t = self.time_of(self.step)
+        dipole = self.faults.apply(t, self.applied.mtq_dipole_body)
+        self.produced = ActuatorInput(dipole, self.faults.apply_loops(t, self.applied.loop_currents))
         self.plant.advance(self.period_s, self.produced)
         self.step += 1

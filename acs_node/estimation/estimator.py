@@ -104,8 +104,17 @@ class AttitudeEstimator:
             int(p["field_igrf_max_degree"]),
         )
         self.orbit = OrbitKnowledge(
-            float(p["orbit_mu_m3ps2"]), float(p["orbit_step_s"]), float(p["orbit_max_age_s"])
+            float(p["orbit_mu_m3ps2"]),
+            float(p["orbit_step_s"]),
+            float(p["orbit_max_age_s"]),
+            float(p["gps_gate_m"]),
+            float(p["gps_gate_velocity_mps"]),
+            float(p["gps_gate_accel_mps2"]),
+            int(p["gps_max_rejections"]),
         )
+        self.mag_magnitude_gate_t = float(p["magnetometer_magnitude_gate_t"])
+        self.magnetometer_rejections = 0
+        self.magnetometer_rejection = ""  # why the newest sample was rejected ("" if it was not)
         self.mag_cal = MagCalibration(
             str(p["mag_calibration"]),
             float(p["mag_cal_prior_linear_sigma"]),
@@ -263,6 +272,16 @@ class AttitudeEstimator:
             return
         b_ref = self.field.field_eci(rv[0], t_ns * 1e-9)
         self.last_field_reference = (int(t_ns), b_ref)  # FDIR's attitude check reuses it
+        # field-magnitude check, attitude-free: |b| against the model's |B| at the known position
+        miss = abs(float(np.linalg.norm(b)) - float(np.linalg.norm(b_ref)))
+        self.magnetometer_rejection = ""
+        if 0.0 < self.mag_magnitude_gate_t < miss:
+            self.magnetometer_rejections += 1
+            self.magnetometer_rejection = (
+                f"sample rejected: |B| {np.linalg.norm(b):.3g} T, the model {np.linalg.norm(b_ref):.3g} T "
+                f"(gate {self.mag_magnitude_gate_t:.2g} T)"
+            )
+            return
         b_pred = self.filter.predicted_body(b_ref)
         if self.valid and self.tracker_active(int(t_ns)):  # learn only on star-tracker attitude
             att_sigma = math.sqrt(max(0.0, float(np.trace(self.filter.P[0:3, 0:3]))) / 3.0)
@@ -417,15 +436,32 @@ class AttitudeEstimator:
             return  # returning tracker, not yet in agreement with the filter: not a divergence
         if self.monitors[kind].add(nis, ok) and self._pending_reset is None:
             self.reset_count += 1
-            keep = bool(self.params["reset_keeps_bias"])
-            self._bias_kept = self.filter.b.copy() if keep else None
-            self._k_kept = self.filter.k.copy() if keep else None
+            self._bias_kept, self._k_kept = self._kept_calibration(t_ns)
             for m in self.monitors.values():
                 m.clear()
             self._pending_reset = t_ns
             self._last_st_ns = None
             self._reacq = None
             self.events.append((t_ns, "estimator diverged: reset, waiting for the star tracker"))
+
+    def _kept_calibration(self, t_ns: int) -> tuple[FloatArray | None, FloatArray | None]:
+        """The gyro bias and spin coefficient a reset keeps (`reset_keeps_bias`), or (None, None): the
+        prior. An estimate farther than `reset_calibration_gate_sigma` prior sigmas from the prior on any
+        element is not kept: a diverging filter learns rate errors that are not the gyro's (a tracker
+        frame error of angle a about an axis ⟂ spin looks like a rate error of a·|ω|, 1.7e-2 rad/s for
+        10° at 0.1 rad/s, 85 prior sigmas) and would carry them into every later re-initialisation."""
+        if not bool(self.params["reset_keeps_bias"]):
+            return None, None
+        b, k = self.filter.b.copy(), self.filter.k.copy()
+        gate = float(self.params["reset_calibration_gate_sigma"])
+        far_b = float(np.max(np.abs(b - self.b0))) / self.sigma_b0 if self.sigma_b0 > 0 else 0.0
+        far_k = float(np.max(np.abs(k))) / self.sigma_k0 if self.sigma_k0 > 0 else 0.0
+        if gate > 0 and max(far_b, far_k) > gate:
+            self.events.append(
+                (t_ns, f"gyro calibration estimate {max(far_b, far_k):.0f} prior sigmas off: not kept")
+            )
+            return None, None
+        return b, k
 
     def _reacquiring(self, t_ns: int) -> bool:
         """A gated-out tracker solution after an outage (docs/estimator.md, re-acquisition).

@@ -7,6 +7,15 @@
 the cached state, so the 0.1 s control-step queries cost one short RK4 step each. No fix yet, or the
 last fix older than `max_age_s`, makes the knowledge invalid (position_velocity returns None).
 A fix is not filtered (the 10 m GPS noise is far below what the dipole field model can resolve).
+
+**Consistency gate.** A fix farther from the propagated orbit than
+
+    g(Δt) = gate_m + gate_velocity_mps Δt + ½ gate_accel_mps2 Δt²     (Δt: age of the held fix)
+
+is rejected (`rejections`, `last_rejection`): position noise of both fixes, the held fix's velocity
+error, and the acceleration two-body leaves out (J2 at 1000 km: 3/2 J2 μ R²/r⁴ = 8.9e-3 m/s²). After
+`max_rejections` consecutive rejections the fix is taken anyway: the receiver is believed against a
+propagation that may itself have started from a bad fix.
 """
 
 from __future__ import annotations
@@ -46,10 +55,25 @@ def rk4_two_body(
 
 
 class OrbitKnowledge:
-    def __init__(self, mu: float = 3.98199e14, step_s: float = 5.0, max_age_s: float = 86400.0) -> None:
+    def __init__(
+        self,
+        mu: float = 3.98199e14,
+        step_s: float = 5.0,
+        max_age_s: float = 86400.0,
+        gate_m: float = 0.0,
+        gate_velocity_mps: float = 0.0,
+        gate_accel_mps2: float = 0.0,
+        max_rejections: int = 0,
+    ) -> None:
+        """gate_m = 0: no consistency gate."""
         self.mu = float(mu)
         self.step_s = float(step_s)
         self.max_age_ns = round(1e9 * float(max_age_s))
+        self.gate = (float(gate_m), float(gate_velocity_mps), float(gate_accel_mps2))
+        self.max_rejections = int(max_rejections)
+        self.rejections = 0  # fixes rejected so far
+        self.consecutive_rejections = 0
+        self.last_rejection = ""  # why the newest fix was rejected ("" if it was accepted)
         self._fix: tuple[int, FloatArray, FloatArray] | None = None
         self._cache: tuple[int, FloatArray, FloatArray] | None = None
 
@@ -71,6 +95,21 @@ class OrbitKnowledge:
             return
         if float(r @ r) <= 0.0 or (self._fix is not None and t_ns < self._fix[0]):
             return
+        self.last_rejection = ""
+        if self.gate[0] > 0.0 and self._fix is not None:
+            predicted = self.position_velocity(int(t_ns))
+            if predicted is not None:
+                dt = 1e-9 * (t_ns - self._fix[0])
+                bound = self.gate[0] + self.gate[1] * dt + 0.5 * self.gate[2] * dt * dt
+                miss = float(np.linalg.norm(r - predicted[0]))
+                if miss > bound and self.consecutive_rejections < self.max_rejections:
+                    self.rejections += 1
+                    self.consecutive_rejections += 1
+                    self.last_rejection = (
+                        f"fix rejected: {miss:.0f} m from the propagated orbit (gate {bound:.0f} m)"
+                    )
+                    return
+        self.consecutive_rejections = 0
         self._fix = (int(t_ns), r, v)
         self._cache = self._fix
 

@@ -39,6 +39,12 @@ acs_node:
                                   # compensation, model; docs/faults.md), so a tracker frame error above
                                   # ~6 deg is caught
       attitude_check_window_s: 60.0  # s: the mean is over this window (latency <= the window)
+      loop_residual_a: 0.25       # loop-current telemetry vs command: absolute tolerance, A ...
+      loop_residual_fraction: 0.1 # ... plus this fraction of |command| (telemetry noise 0.01 A: 25 sigma)
+      loop_residual_samples: 5    # consecutive samples beyond tolerance -> actuator fault (0.5 s)
+      gps_timeout_s: 60.0         # s without an accepted GPS fix after the first -> warning (level 1,
+                                  # the mode is kept: the orbit is propagated on board); 60 missed 1 Hz
+                                  # fixes, the receiver's warm time to first fix [FF: 60 s]
       clear_time_s: 30.0          # s a condition must stay false before its fault clears (hysteresis);
                                   # SAFE is held, and leaving it refused, until then
     estimator:
@@ -100,6 +106,10 @@ acs_node:
       reacquisition_max_s: 60.0              # s of inconsistent returning solutions after which the run of
                                              # rejections counts as a divergence again [choice]
       reset_keeps_bias: true                 # bool: keep the bias estimate across a reset (covariance re-set)
+      reset_calibration_gate_sigma: 5.0      # a reset keeps b and k only within this many prior sigmas of
+                                             # the prior on every element (0 = always) [choice: a learnt bias
+                                             # is well inside 3 sigma; a 10 deg tracker frame error looks like
+                                             # 85 sigma, docs/estimator.md]
       history_s: 1.0                         # s of input history kept for late measurements [>= the 0.25 s
                                              # star-tracker latency + one 0.1 s step, SN]
       nis_log_length: 100000                 # entries kept in nis_log (telemetry / tests)
@@ -111,6 +121,17 @@ acs_node:
       orbit_mu_m3ps2: 3.98199e+14            # m^3/s^2 G M_E = 6.67e-11 x 5.97e24 [TH; as sim_node standin]
       orbit_step_s: 5.0                      # s maximum RK4 step of the two-body propagation [choice]
       orbit_max_age_s: 3600.0                # s a fix is propagated at most this long [choice]
+      gps_gate_m: 200.0                      # m orbit-consistency gate of a GPS fix (orbit.py), 0 = off:
+                                             # 10 m per axis on both fixes [FF] is 24 m rss, x 8 [choice]
+      gps_gate_velocity_mps: 0.5             # m/s its growth with the held fix's age: 5 x the 0.1 m/s
+                                             # velocity noise [choice]
+      gps_gate_accel_mps2: 0.015             # m/s^2 unmodelled acceleration: J2 at 1000 km 8.9e-3, x 1.7
+      gps_max_rejections: 30                 # consecutive rejected fixes after which the receiver is
+                                             # believed (30 s at 1 Hz) [choice]
+      magnetometer_magnitude_gate_t: 5.0e-06 # T |b| (own fields removed) vs the model's |B| at the known
+                                             # position: a larger miss rejects the sample, 0 = off
+                                             # [measured max 1.98e-6 T over the realistic maneuver and
+                                             # NOMINAL orbit, x 2.5: docs/faults.md]
     control:
       n_modes: 10                 # retained unconstrained modes (thesis analyses use 10)
       current_mode: common        # common: inputs [m_bx, m_by, m_bz, I]; per_loop: [m_b, I_1..I_4]

@@ -23,6 +23,7 @@ FloatArray = NDArray[np.float64]
 class SensorModel:
     name = "sensor"
     has_validity = False  # True: 'off' publishes valid=False instead of nothing
+    vector_key = ""  # the value's main 3-vector (what a one-axis `stuck` fault holds); "" if none
 
     def __init__(self, params: dict[str, Any], rng: np.random.Generator) -> None:
         self.p = params
@@ -104,7 +105,11 @@ class SensorModel:
             if f.kind == "off":
                 value = self.invalid(measured)
             elif f.kind == "stuck":
-                if self.last_value is not None:
+                if self.last_value is not None and "axis" in f.params and self.vector_key:
+                    k = "xyz".index(f.params["axis"])  # one component of the main vector held
+                    value = _copy(measured)
+                    value[self.vector_key][k] = self.last_value[self.vector_key][k]
+                elif self.last_value is not None:
                     value = _copy(self.last_value)
             elif f.kind == "bias_step":
                 value = self.offset(measured, f.params)

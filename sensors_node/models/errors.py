@@ -34,6 +34,13 @@ from numpy.typing import ArrayLike, NDArray
 FloatArray = NDArray[np.float64]
 
 FAULT_KINDS = ("off", "stuck", "bias_step", "spike", "noise_scale")
+FAULT_PARAMS: dict[str, set[str]] = {
+    "off": set(),
+    "stuck": {"axis"},
+    "bias_step": {"value", "velocity"},
+    "spike": {"value", "velocity"},
+    "noise_scale": {"factor"},
+}
 
 
 def skew(v: ArrayLike) -> FloatArray:
@@ -182,7 +189,8 @@ class FlickerBank:
 class Fault:
     """An active fault. kind: off | stuck | bias_step | spike | noise_scale.
 
-    params: bias_step {value: vector}, spike {value: vector}, noise_scale {factor: float}.
+    params: bias_step {value: vector}, spike {value: vector}, noise_scale {factor: float},
+    stuck {axis: x | y | z (optional: that component of the sensor's main vector only)}.
     The vector is in the sensor's output unit and frame (rad for the attitude sensors: a body rotation
     vector; m for GPS position, with an optional `velocity` vector in m/s).
     """
@@ -194,6 +202,12 @@ class Fault:
     def __post_init__(self) -> None:
         if self.kind not in FAULT_KINDS:
             raise ValueError(f"unknown fault '{self.kind}', expected one of {', '.join(FAULT_KINDS)}")
+        unknown = sorted(set(self.params) - FAULT_PARAMS[self.kind])
+        if unknown:
+            known = ", ".join(sorted(FAULT_PARAMS[self.kind])) or "none"
+            raise ValueError(f"fault '{self.kind}' has no parameter '{unknown[0]}' (its parameters: {known})")
+        if self.kind == "stuck" and self.params.get("axis", "x") not in ("x", "y", "z"):
+            raise ValueError(f"fault 'stuck': axis must be x, y or z, got {self.params['axis']!r}")
         if self.kind in ("bias_step", "spike"):
             if "value" not in self.params:
                 raise ValueError(f"fault '{self.kind}' needs a 'value' vector")

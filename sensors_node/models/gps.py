@@ -32,6 +32,7 @@ START_MODES = ("warm", "cold")
 
 class GpsModel(SensorModel):
     name = "gps"
+    vector_key = "position"
     has_validity = True
 
     def __init__(self, params: dict[str, Any], rng: np.random.Generator) -> None:

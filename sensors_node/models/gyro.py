@@ -41,6 +41,7 @@ RRW_UNIT = DEG / 3600.0 / 60.0  # deg/hr/sqrt(hr) -> rad/s/sqrt(s)
 
 class GyroModel(SensorModel):
     name = "gyro"
+    vector_key = "angular_velocity"
 
     def __init__(self, params: dict[str, Any], rng: np.random.Generator) -> None:
         super().__init__(params, rng)

@@ -26,6 +26,7 @@ from sensors_node.types import TruthSample
 
 class MagnetometerModel(SensorModel):
     name = "magnetometer"
+    vector_key = "field"
 
     def __init__(self, params: dict[str, Any], rng: np.random.Generator) -> None:
         super().__init__(params, rng)

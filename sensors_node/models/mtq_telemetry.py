@@ -23,6 +23,7 @@ from sensors_node.types import TruthSample
 
 class MtqTelemetryModel(SensorModel):
     name = "mtq_telemetry"
+    vector_key = "dipole"
 
     def __init__(self, params: dict[str, Any], rng: np.random.Generator) -> None:
         super().__init__(params, rng)

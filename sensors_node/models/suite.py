@@ -35,6 +35,7 @@ from sensors_node.models.errors import Fault
 from sensors_node.models.gps import GpsModel
 from sensors_node.models.gyro import GyroModel
 from sensors_node.models.latency import LatencyQueue
+from sensors_node.models.loop_telemetry import LoopTelemetryModel
 from sensors_node.models.magnetometer import MagnetometerModel
 from sensors_node.models.membrane_camera import MembraneCameraModel
 from sensors_node.models.mtq_telemetry import MtqTelemetryModel
@@ -43,7 +44,16 @@ from sensors_node.models.sun_sensor import SunSensorModel
 from sensors_node.types import Measurement, TruthSample
 
 # Order fixes each sensor's generator index (the first five as in the stand-in).
-SENSORS = ("gyro", "star_tracker", "magnetometer", "gps", "membrane_camera", "sun_sensor", "mtq_telemetry")
+SENSORS = (
+    "gyro",
+    "star_tracker",
+    "magnetometer",
+    "gps",
+    "membrane_camera",
+    "sun_sensor",
+    "mtq_telemetry",
+    "loop_telemetry",
+)
 MODEL_CLASSES: dict[str, type[SensorModel]] = {
     "gyro": GyroModel,
     "star_tracker": StarTrackerModel,
@@ -52,6 +62,7 @@ MODEL_CLASSES: dict[str, type[SensorModel]] = {
     "membrane_camera": MembraneCameraModel,
     "sun_sensor": SunSensorModel,
     "mtq_telemetry": MtqTelemetryModel,
+    "loop_telemetry": LoopTelemetryModel,
 }
 _TIMELINE_KEYS = ("t", "sensor", "fault", "duration_s")
 
@@ -85,7 +96,11 @@ def parse_faults(faults: Any) -> list[TimelineEntry]:
         dur = e.get("duration_s")
         if dur is not None and float(dur) <= 0.0:
             raise ValueError(f"faults[{k}].duration_s must be > 0")
+        if not isinstance(e["t"], (int, float)) or isinstance(e["t"], bool) or e["t"] < 0:
+            raise ValueError(f"faults[{k}].t must be a time >= 0 s, got {e['t']!r}")
         params = {p: v for p, v in e.items() if p not in _TIMELINE_KEYS}
+        if "axis" in params and not MODEL_CLASSES[str(e["sensor"])].vector_key:
+            raise ValueError(f"faults[{k}].axis: sensor '{e['sensor']}' has no axes")
         kind = "off" if e["fault"] is False else str(e["fault"])  # YAML 1.1 reads a bare `off` as false
         try:
             fault = Fault(kind, params, tag=("timeline", k))

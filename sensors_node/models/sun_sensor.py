@@ -37,6 +37,7 @@ def perpendicular_basis(s: FloatArray) -> tuple[FloatArray, FloatArray]:
 
 class SunSensorModel(SensorModel):
     name = "sun_sensor"
+    vector_key = "direction"
     has_validity = True
 
     def __init__(self, params: dict[str, Any], rng: np.random.Generator) -> None:

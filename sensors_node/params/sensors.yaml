@@ -131,6 +131,12 @@ sensors_node:
       noise_std_am2: 1.0                   # A m^2 1-sigma [choice]: 0.1 % of the 1000 A m^2 range (current-sense ADC)
       quantization_am2: 0.5                # A m^2 [choice]: 12-bit ADC over +-1000 A m^2
       range_am2: 12000.0                   # A m^2 [choice]: covers the thesis's unlimited case (1.29e4 peak)
+    loop_telemetry:                        # membrane loop drivers' current sense (sensors_node/models/loop_telemetry.py)
+      rate_hz: 10.0                        # Hz [choice]: housekeeping at the control rate
+      latency_s: 0.0                       # s [choice]: read with the command cycle
+      noise_std_a: 0.01                    # A 1-sigma [choice]: 0.1 % of the 10 A range (current-sense ADC)
+      quantization_a: 0.005                # A [choice]: 12-bit ADC over +-10 A
+      range_a: 10.0                        # A [choice]: twice the 5 A loop limit
     faults: []                             # fault timeline: [{t: s, sensor: name, fault: off | stuck |
                                            # bias_step | spike | noise_scale, duration_s: s, value: [..],
                                            # factor: k}] (docs/sensors.md)

@@ -90,3 +90,37 @@ def test_star_tracker_bias_step_resets_to_new_frame() -> None:
     # after the reset the filter follows the (stepped) tracker frame: e = true - est ~ -step
     late = e[t > 150.0, 0:3]
     assert np.abs(late.mean(axis=0)[1] + 0.01) < 5e-4 and v[t > 150.0].all()
+
+
+def test_after_a_large_tracker_frame_error_the_filter_recovers_the_true_frame() -> None:
+    """A 10 deg frame error about x for 100 s: the spin (0.1 rad/s about z) seen through the wrong frame
+    looks like a rate error of 1.7e-2 rad/s, 85 bias prior sigmas. The filter diverges and resets while
+    it lasts; its resets must not keep that "bias" (reset_calibration_gate_sigma), or it would diverge
+    after the tracker is right again (the graph finding of docs/faults.md)."""
+    fault = {"t": 100.0, "sensor": "star_tracker", "fault": "bias_step", "value": [0.17453, 0.0, 0.0]}
+    r = run(400.0, faults=[fault | {"duration_s": 100.0}])
+    t, v, e, _P = r.arrays()
+    assert r.est.reset_count >= 1
+    assert any("prior sigmas off: not kept" in text for _, text in r.est.events)
+    resets = [tt * 1e-9 for tt, text in r.est.events if text.startswith("estimator diverged")]
+    assert max(resets) < 230.0  # none once the tracker is right again (200 s) and the filter settled
+    assert v[t > 260.0].all()
+    assert np.abs(e[t > 300.0, 0:3]).max() < 100 * ARCSEC
+    prior = 5.0 * float(r.est.params["initial_bias_sigma_radps"])
+    assert np.abs(r.est.gyro_bias).max() < prior
+
+
+def test_a_magnetometer_spike_is_rejected_by_the_field_magnitude_check() -> None:
+    """One 3e-5 T sample (more than the field itself; after the 60 s GPS warm start, so the position
+    is known): rejected, so the magnetometer calibration the
+    filter learns against the tracker stays as without the spike; unchecked, it would learn it."""
+    spike = {"t": 100.0, "sensor": "magnetometer", "fault": "spike", "value": [3.0e-5, 0.0, 0.0]}
+    gated = run(110.0, faults=[spike])
+    clean = run(110.0)
+    unchecked = run(110.0, faults=[spike], est_params={"magnetometer_magnitude_gate_t": 0.0})
+    assert gated.est.magnetometer_rejections == 1 and clean.est.magnetometer_rejections == 0
+    assert unchecked.est.magnetometer_rejections == 0
+    shift_gated = np.linalg.norm(gated.est.mag_cal.bias - clean.est.mag_cal.bias)
+    shift_unchecked = np.linalg.norm(unchecked.est.mag_cal.bias - clean.est.mag_cal.bias)
+    print(f"calibration shift by the spike: {shift_gated:.3g} T checked, {shift_unchecked:.3g} T unchecked")
+    assert shift_gated < 0.1 * shift_unchecked

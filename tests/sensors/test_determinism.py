@@ -33,6 +33,7 @@ def test_same_seed_identical(params: dict) -> None:
         "membrane_camera",
         "sun_sensor",
         "mtq_telemetry",
+        "loop_telemetry",
     }
 
 
@@ -44,6 +45,7 @@ def test_different_seed_differs(params: dict) -> None:
         ("membrane_camera", "displacement"),
         ("sun_sensor", "direction"),
         ("mtq_telemetry", "dipole"),
+        ("loop_telemetry", "current"),
     ):
         va = [m.value[key] for m in a if m.sensor == sensor]
         vb = [m.value[key] for m in b if m.sensor == sensor]

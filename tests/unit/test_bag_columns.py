@@ -94,6 +94,9 @@ def write_bag(path: Path) -> None:
             rejected_commands=0,
             estimator_reacquisitions=k % 2,
             last_estimator_event="y" * (k % 5),
+            fdir_warnings=k // 30,
+            last_fdir_warning="w" * (k % 3),
+            active_faults=",".join(["estimator", "gps"][: k % 3]),
         )
         put("/acs/status", status, "membrane_sil_interfaces/msg/AcsStatus")
         if k % 2:  # estimates at every other step

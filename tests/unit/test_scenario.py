@@ -88,6 +88,39 @@ def test_set_overrides_with_types() -> None:
         ),
         (["sensors.faults=[{t: 1, sensor: gyro, fault: spike}]"], "'sensors.faults[0]'"),
         (["actuator_faults=[{t: 1, axis: w, kind: stuck}]"], "bad value for 'actuator_faults[0].axis'"),
+        # fault entries (issue 16): unknown sensor / axis / kind, a time past the end, a negative duration
+        (["sensors.faults=[{t: 1, sensor: gyro, fault: melted}]"], "bad value for 'sensors.faults[0].fault"),
+        (["sensors.faults=[{t: 1, sensor: gyro, fault: stuck, axis: w}]"], "'sensors.faults[0].axis': 'w'"),
+        (
+            ["sensors.faults=[{t: 1, sensor: star_tracker, fault: stuck, axis: x}]"],
+            "sensors.faults[0].axis: sensor 'star_tracker' has no axes",
+        ),
+        (
+            ["sensors.faults=[{t: 5000, sensor: gyro, fault: 'off'}]"],
+            "sensors.faults[0].t: 5000 s is not before the end of the run (4000 s)",
+        ),
+        (
+            ["sensors.faults=[{t: 1, sensor: gyro, fault: 'off', duration_s: -5}]"],
+            "'sensors.faults[0].duration_s': -5",
+        ),
+        (
+            ["actuator_faults=[{t: 4000, axis: x, kind: 'off'}]"],
+            "actuator_faults[0].t: 4000 s is not before the end of the run (4000 s)",
+        ),
+        (
+            ["actuator_faults=[{t: 1, actuator: loop, loop: 4, kind: 'off'}]"],
+            "actuator_faults[0].loop: expected a loop index 0..3, got 4",
+        ),
+        (["actuator_faults=[{t: 1, actuator: rw, kind: 'off'}]"], "'actuator_faults[0].actuator': 'rw'"),
+        (
+            ["process_faults=[{t: 1, node: plant_node, kind: kill}]"],
+            "'process_faults[0].node': 'plant_node'",
+        ),
+        (["process_faults=[{t: 1, node: acs_node, kind: stall}]"], "process_faults[0].duration_s: a stall"),
+        (
+            ["process_faults=[{t: 9000, node: acs_node, kind: kill}]"],
+            "process_faults[0].t: 9000 s is not before the end of the run (4000 s)",
+        ),
         (
             ["ground.timeline=[{t: 1, mode: MANEUVER, target: {frame: orbit, direction: [0, .nan, 1]}}]"],
             "bad value for 'ground.timeline[0].target.direction[1]'",

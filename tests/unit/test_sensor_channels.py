@@ -89,7 +89,9 @@ EXPECTED: dict[str, Callable[[dict[str, Any]], tuple[Any, ...]]] = {
     ),
     "sun_sensor": lambda v: (v["direction"], bool(v["valid"])),
     "mtq_telemetry": lambda v: (v["dipole"],),
+    "loop_telemetry": lambda v: (v["current"],),
 }
+NEWER_THAN_THE_TABLE = {"loop_telemetry"}  # rows added after the table: no legacy conversion
 
 
 def test_round_trip_sample_message_input_preserves_the_values(measurements: list[Any]) -> None:
@@ -197,6 +199,8 @@ def legacy_input(sensor: str, m: Any) -> tuple[Any, ...]:
 
 def test_messages_and_inputs_identical_to_the_conversions_replaced(measurements: list[Any]) -> None:
     for m in measurements:
+        if m.sensor in NEWER_THAN_THE_TABLE:
+            continue
         c = BY_SENSOR[m.sensor]
         new = message(c, m.time_ns, m.value)
         old = message_class(c.msgtype)()

@@ -35,3 +35,12 @@ uint32 rejected_commands
 # divergences, docs/estimator.md) and its most recent event ("" if none).
 uint32 estimator_reacquisitions
 string last_estimator_event
+
+# FDIR level-1 warnings (a unit's data isolated, the mode kept: GPS, magnetometer): number so far and
+# the most recent one ("" if none).
+uint32 fdir_warnings
+string last_fdir_warning
+
+# FDIR monitors active at this step, comma-separated (faults holding SAFE, then warnings), e.g.
+# "estimator,gps"; "" when none.
+string active_faults
