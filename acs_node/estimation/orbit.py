@@ -13,7 +13,8 @@ A fix is not filtered (the 10 m GPS noise is far below what the dipole field mod
     g(Δt) = gate_m + gate_velocity_mps Δt + ½ gate_accel_mps2 Δt²     (Δt: age of the held fix)
 
 is rejected (`rejections`, `last_rejection`): position noise of both fixes, the held fix's velocity
-error, and the acceleration two-body leaves out (J2 at 1000 km: 3/2 J2 μ R²/r⁴ = 8.9e-3 m/s²). After
+error, and the acceleration two-body leaves out (J2 at 1000 km: 3/2 J2 μ R²/r⁴ = 8.9e-3 m/s²; against
+the J2 truth the propagation was 3873 m off after a 660 s gap, ½at² with a = 0.0178 m/s²). After
 `max_rejections` consecutive rejections the fix is taken anyway: the receiver is believed against a
 propagation that may itself have started from a bad fix.
 """

@@ -125,7 +125,9 @@ acs_node:
                                              # 10 m per axis on both fixes [FF] is 24 m rss, x 8 [choice]
       gps_gate_velocity_mps: 0.5             # m/s its growth with the held fix's age: 5 x the 0.1 m/s
                                              # velocity noise [choice]
-      gps_gate_accel_mps2: 0.015             # m/s^2 unmodelled acceleration: J2 at 1000 km 8.9e-3, x 1.7
+      gps_gate_accel_mps2: 0.03              # m/s^2 unmodelled acceleration: J2 truth vs the on-board two-body
+                                             # measured 3873 m after a 660 s GPS gap (fault_gps_loss), i.e.
+                                             # 1/2 a t^2 with a = 0.0178; x 1.7 [J2 alone at 1000 km 8.9e-3]
       gps_max_rejections: 30                 # consecutive rejected fixes after which the receiver is
                                              # believed (30 s at 1 Hz) [choice]
       magnetometer_magnitude_gate_t: 5.0e-06 # T |b| (own fields removed) vs the model's |B| at the known

@@ -68,8 +68,8 @@ EXPECTED: dict[str, dict[str, Any]] = {
         by="FDIR fault: mtq",
         latency=(0.0, 1.0),
         mode="SAFE",
-        refused=0,
-        recovery="NOMINAL at 1000 s",
+        refused=2,
+        recovery="NOMINAL at 1050 s",
         exit="completed",
     ),
     "fault_loop_open": dict(

@@ -114,10 +114,10 @@ def test_a_magnetometer_spike_is_rejected_by_the_field_magnitude_check() -> None
     """One 3e-5 T sample (more than the field itself; after the 60 s GPS warm start, so the position
     is known): rejected, so the magnetometer calibration the
     filter learns against the tracker stays as without the spike; unchecked, it would learn it."""
-    spike = {"t": 100.0, "sensor": "magnetometer", "fault": "spike", "value": [3.0e-5, 0.0, 0.0]}
-    gated = run(110.0, faults=[spike])
-    clean = run(110.0)
-    unchecked = run(110.0, faults=[spike], est_params={"magnetometer_magnitude_gate_t": 0.0})
+    spike = {"t": 62.0, "sensor": "magnetometer", "fault": "spike", "value": [3.0e-5, 0.0, 0.0]}
+    gated = run(70.0, faults=[spike])
+    clean = run(70.0)
+    unchecked = run(70.0, faults=[spike], est_params={"magnetometer_magnitude_gate_t": 0.0})
     assert gated.est.magnetometer_rejections == 1 and clean.est.magnetometer_rejections == 0
     assert unchecked.est.magnetometer_rejections == 0
     shift_gated = np.linalg.norm(gated.est.mag_cal.bias - clean.est.mag_cal.bias)

@@ -95,12 +95,22 @@ def test_every_node_exits_zero_on_signal(tmp_path: Path, ros_domain: int, signum
         assert p.returncode == 0, f"{node}: {out}"
 
 
-def test_missing_commands_are_counted_not_silent(tmp_path: Path, ros_domain: int) -> None:
-    """Without an ACS every step times out: each is counted, reported, and the run still ends."""
+@pytest.mark.parametrize("max_consecutive", [0, 3])
+def test_missing_commands_are_counted_not_silent(
+    tmp_path: Path, ros_domain: int, max_consecutive: int
+) -> None:
+    """Without an ACS every step times out: each is counted and reported; the run ends after its
+    duration (max_consecutive_misses 0) or as lockstep_stalled after 3 misses in a row (the default)."""
     from sil.recorder import Recorder
 
     active = [SIM, SENSORS, RECORDER]
-    files = _write_params(tmp_path, active, "duration_s=1.0", "lockstep.timeout_s=0.05")
+    files = _write_params(
+        tmp_path,
+        active,
+        "duration_s=1.0",
+        "lockstep.timeout_s=0.05",
+        f"lockstep.max_consecutive_misses={max_consecutive}",
+    )
     probe = Recorder(None, ros_domain)  # subscribes to every topic, announces itself as the recorder
     try:
         sensors = _launch(SENSORS, files, ros_domain)
@@ -108,9 +118,13 @@ def test_missing_commands_are_counted_not_silent(tmp_path: Path, ros_domain: int
         out, _ = sim.communicate(timeout=60)
         assert sim.returncode == 0, out
         assert probe.sim_final.wait(10.0)
-        assert probe.sim_diagnostics["lockstep_misses"] == "10"
-        assert probe.sim_diagnostics["missed_steps"] == ",".join(str(k) for k in range(10))
-        assert out.count("lockstep miss at step") == 10
+        n = 10 if max_consecutive == 0 else max_consecutive
+        assert probe.sim_diagnostics["lockstep_misses"] == str(n)
+        assert probe.sim_diagnostics["missed_steps"] == ",".join(str(k) for k in range(n))
+        assert out.count("lockstep miss at step") == n
+        if max_consecutive:
+            assert probe.sim_diagnostics["exit_status"] == "lockstep_stalled"
+            assert "no ACS command for 3 consecutive steps" in probe.sim_diagnostics["exit_detail"]
         sensors.send_signal(signal.SIGINT)
         sensors.communicate(timeout=10)
         assert sensors.returncode == 0
