@@ -76,7 +76,7 @@ def describe_faults(scenario: dict[str, Any]) -> tuple[str, float, float, list[d
         kind = "off" if e["fault"] is False else str(e["fault"])
         detail = ""
         if "value" in e:
-            detail = f" {e['value']}"
+            detail = " [" + ", ".join(f"{float(v):.4g}" for v in e["value"]) + "]"
         if "axis" in e:
             detail = f" axis {e['axis']}"
         if kind == "spike":
@@ -88,8 +88,10 @@ def describe_faults(scenario: dict[str, Any]) -> tuple[str, float, float, list[d
         t0, t1 = _span(e)
         unit = f"MTQ {e['axis']} axis" if e.get("actuator", "mtq") == "mtq" else f"loop {e['loop']}"
         kind = "open" if e.get("actuator") == "loop" and e["kind"] == "off" else e["kind"]
-        value = e.get("value_am2", e.get("value_a"))
-        at = f" at {value:g}" if value is not None else ""
+        value, si = (
+            (e.get("value_am2"), "A m²") if e.get("actuator", "mtq") == "mtq" else (e.get("value_a"), "A")
+        )
+        at = f" at {value:g} {si}," if value is not None else ""
         parts.append((t0, t1, f"{unit} {kind}{at} {_when(t0, t1)}"))
     process = list(scenario.get("process_faults", []) or [])
     for e in process:
