@@ -2,11 +2,12 @@
 fault is active). Thresholds, latencies and their derivation: docs/faults.md.
 
 Every monitor is level-triggered with hysteresis: its condition is evaluated at every control step;
-the fault becomes active when the condition has held for the monitor's persistence (one event, the
-reason kept), stays active while it holds, and clears only after the condition has been false for
-`clear_time_s`. While any fault is active the mode manager holds SAFE: FDIR enters SAFE again if
-anything left it, and ground commands that would leave SAFE are refused with the fault named
-(acs_node/mode_manager.py). A fault that clears and comes back is a new event.
+the fault becomes active at the first step its condition holds (one event, the reason kept; the
+persistence is in the conditions themselves: sample counts, timeouts, windows), stays active while it
+holds, and clears only after the condition has been false for `clear_time_s`. While any fault is
+active the mode manager holds SAFE: FDIR enters SAFE again if anything left it, and ground commands
+that would leave SAFE are refused with the fault named (acs_node/mode_manager.py). A fault that
+clears and comes back is a new event.
 
 - rate:             |omega| above `max_rate_radps`
 - gyro_silent:      no gyro sample for `sensor_timeout_s`
@@ -38,6 +39,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -51,27 +53,23 @@ WARNINGS = ("gps", "gps_fix", "magnetometer")  # level 1: reported, the mode is 
 
 @dataclass
 class Monitor:
-    """One level-triggered check: active after `persistence` consecutive true evaluations, cleared
-    after the condition has been false for `clear_ns`."""
+    """One level-triggered check: active from the first step its condition holds, cleared after the
+    condition has been false for `clear_ns`."""
 
     name: str
     clear_ns: int
-    persistence: int = 1
     active: bool = False
     reason: str = ""
-    true_count: int = 0
     false_since_ns: int | None = None
 
     def update(self, now_ns: int, condition: bool, reason: str) -> bool:
         """Evaluate; True when the fault became active at this step."""
         if condition:
-            self.true_count += 1
             self.false_since_ns = None
-            if not self.active and self.true_count >= self.persistence:
+            if not self.active:
                 self.active, self.reason = True, reason
                 return True
             return False
-        self.true_count = 0
         if self.active:
             if self.false_since_ns is None:
                 self.false_since_ns = now_ns
@@ -90,14 +88,11 @@ class AttitudeCheckInput:
 
 @dataclass
 class UnitChecks:
-    """What the flight software's own measurement checks found at one step (level-1 monitors) and the
-    loop-current telemetry."""
+    """What the flight software's own measurement checks found at one step (the level-1 monitors)."""
 
     gps_fix_age_s: float | None = None  # age of the newest accepted fix (None: no fix yet)
     gps_rejection: str = ""  # "" or why this step's fix was rejected
     magnetometer_rejection: str = ""  # "" or why this step's sample was rejected
-    loop_telemetry: list[FloatArray] = field(default_factory=list)  # A, this step's samples
-    loop_command_in_force: FloatArray | None = None  # A
 
 
 @dataclass
@@ -108,9 +103,10 @@ class Fdir:
     first_ns: int | None = None
     last_star_ns: int | None = None  # last valid or explained sample
     last_star_valid_ns: int | None = None
-    mtq_count: FloatArray = field(default_factory=lambda: np.zeros(3, dtype=int))
-    loop_count: FloatArray | None = None
+    residual_count: dict[str, FloatArray] = field(default_factory=dict)  # mtq, loop: samples off in a row
     warnings: list[str] = field(default_factory=list)  # level-1 events of the last check
+    warning_count: int = 0  # level-1 events so far
+    last_warning: str = ""
     gyro_last: FloatArray | None = None
     gyro_repeats: FloatArray = field(default_factory=lambda: np.zeros(3, dtype=int))
     residuals_deg: deque[tuple[int, float]] = field(default_factory=deque)
@@ -141,8 +137,14 @@ class Fdir:
         return {n: m.reason for n, m in self.monitors.items() if m.active and n in WARNINGS}
 
     def _update(self, now_ns: int, name: str, condition: bool, reason: str, events: list[str]) -> None:
-        if self.monitors[name].update(now_ns, condition, reason):
-            (self.warnings if name in WARNINGS else events).append(reason)
+        if not self.monitors[name].update(now_ns, condition, reason):
+            return
+        if name in WARNINGS:
+            self.warnings.append(reason)
+            self.warning_count += 1
+            self.last_warning = reason
+        else:
+            events.append(reason)
 
     def check(
         self,
@@ -156,6 +158,8 @@ class Fdir:
         estimator_diverged: bool,
         attitude: AttitudeCheckInput | None = None,
         units: UnitChecks | None = None,
+        loop_telemetry: list[FloatArray] | None = None,
+        loop_command_in_force: FloatArray | None = None,
     ) -> list[str]:
         """Faults that became active this step (each a reason string; level-1 warnings go to
         `warnings`). `gyro`: this step's samples (stamp, rate); `star_alive_stamps`: tracker samples
@@ -185,7 +189,25 @@ class Fdir:
         )
         self._check_gyro_stuck(now_ns, [np.asarray(w, dtype=float) for _, w in gyro], events)
         self._check_star_tracker(now_ns, events)
-        self._check_mtq(now_ns, mtq_telemetry, mtq_command_in_force, events)
+        self._check_telemetry(
+            now_ns,
+            "mtq",
+            "am2",
+            mtq_telemetry,
+            mtq_command_in_force,
+            events,
+            lambda k, c, m: f"MTQ {AXIS[k]} axis commanded {c:.1f} A m^2, measured {m:.1f} A m^2",
+        )
+        if loop_command_in_force is not None:
+            self._check_telemetry(
+                now_ns,
+                "loop",
+                "a",
+                loop_telemetry or [],
+                loop_command_in_force,
+                events,
+                lambda k, c, m: f"loop {k} commanded {c:.2f} A, measured {m:.2f} A",
+            )
         self._update(now_ns, "estimator", estimator_diverged, "attitude estimator diverged (NIS)", events)
         self._check_attitude(now_ns, attitude, events)
         self._check_units(now_ns, units or UnitChecks(), events)
@@ -208,24 +230,6 @@ class Fdir:
             f"magnetometer: {u.magnetometer_rejection}",
             events,
         )
-        if not u.loop_telemetry or u.loop_command_in_force is None:
-            return
-        p = self.p
-        i_meas, i_cmd = np.asarray(u.loop_telemetry[-1], dtype=float), np.asarray(u.loop_command_in_force)
-        if i_meas.shape != i_cmd.shape:
-            return
-        if self.loop_count is None or self.loop_count.shape != i_cmd.shape:
-            self.loop_count = np.zeros(i_cmd.shape, dtype=int)
-        tol = float(p["loop_residual_a"]) + float(p["loop_residual_fraction"]) * np.abs(i_cmd)
-        self.loop_count = np.where(np.abs(i_meas - i_cmd) > tol, self.loop_count + 1, 0)
-        tripped = self.loop_count >= int(p["loop_residual_samples"])
-        k = int(np.argmax(tripped))
-        reason = (
-            f"actuator fault: loop {k} commanded {i_cmd[k]:.2f} A, measured {i_meas[k]:.2f} A"
-            if tripped.any()
-            else ""
-        )
-        self._update(now_ns, "loop", bool(tripped.any()), reason, events)
 
     def _check_gyro_stuck(self, now_ns: int, rates: list[FloatArray], events: list[str]) -> None:
         n = int(self.p["gyro_stuck_samples"])
@@ -264,24 +268,36 @@ class Fdir:
             lost, reason = False, ""
         self._update(now_ns, "star_tracker", lost, reason, events)
 
-    def _check_mtq(
-        self, now_ns: int, telemetry: list[FloatArray], command: FloatArray, events: list[str]
+    def _check_telemetry(
+        self,
+        now_ns: int,
+        name: str,
+        unit: str,
+        telemetry: list[FloatArray],
+        command: FloatArray,
+        events: list[str],
+        describe: Callable[[int, float, float], str],
     ) -> None:
+        """An actuator's telemetry against the command in force (MTQ axes, loop currents): an element
+        off by more than `<name>_residual_<unit>` + `<name>_residual_fraction` |command| for
+        `<name>_residual_samples` samples in a row is a fault."""
         if not telemetry:
             return
+        measured, command = np.asarray(telemetry[-1], dtype=float), np.asarray(command, dtype=float)
+        if measured.shape != command.shape:
+            return
         p = self.p
-        m = telemetry[-1]
-        tol = float(p["mtq_residual_am2"]) + float(p["mtq_residual_fraction"]) * np.abs(command)
-        bad = np.abs(m - command) > tol
-        self.mtq_count = np.where(bad, self.mtq_count + 1, 0)
-        tripped = self.mtq_count >= int(p["mtq_residual_samples"])
+        tol_abs, tol_fraction = float(p[f"{name}_residual_{unit}"]), float(p[f"{name}_residual_fraction"])
+        samples = int(p[f"{name}_residual_samples"])
+        count = self.residual_count.get(name)
+        if count is None or count.shape != command.shape:
+            count = np.zeros(command.shape, dtype=int)
+        bad = np.abs(measured - command) > tol_abs + tol_fraction * np.abs(command)
+        count = self.residual_count[name] = np.where(bad, count + 1, 0)
+        tripped = count >= samples
         k = int(np.argmax(tripped))
-        reason = (
-            f"actuator fault: MTQ {AXIS[k]} axis commanded {command[k]:.1f} A m^2, measured {m[k]:.1f} A m^2"
-            if tripped.any()
-            else ""
-        )
-        self._update(now_ns, "mtq", bool(tripped.any()), reason, events)
+        reason = f"actuator fault: {describe(k, command[k], measured[k])}" if tripped.any() else ""
+        self._update(now_ns, name, bool(tripped.any()), reason, events)
 
     def _check_attitude(self, now_ns: int, check: AttitudeCheckInput | None, events: list[str]) -> None:
         threshold = float(self.p["attitude_check_threshold_deg"])

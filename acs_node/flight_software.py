@@ -146,8 +146,6 @@ class FlightSoftware:
             maxlen=self.actuation_delay_steps + 1,
         )
         self.saturation_time_s = 0.0
-        self.fdir_warnings = 0
-        self.last_fdir_warning = ""
         self.epoch_jd = astro.parse_epoch(epoch_utc)
         self.now_s = 0.0
 
@@ -217,9 +215,7 @@ class FlightSoftware:
             return None
         return displacement[[where[int(i)] for i in wanted]]
 
-    def _attitude_check_input(
-        self, q: FloatArray | None, r: FloatArray | None, now_s: float
-    ) -> AttitudeCheckInput:
+    def _attitude_check_input(self, q: FloatArray | None, r: FloatArray | None) -> AttitudeCheckInput:
         """The magnetometer (own fields removed) and the on-board field at the estimated position seen
         through the estimate: an attitude measurement the star tracker does not enter."""
         ref = self.estimator.last_field_reference  # the estimator's own evaluation at this sample
@@ -284,7 +280,7 @@ class FlightSoftware:
             [m for _, m in frame.samples["mtq_telemetry"]],
             self.mtq_in_force,
             estimator_diverged=bool(est.diverged),
-            attitude=self._attitude_check_input(q, r, now_s),
+            attitude=self._attitude_check_input(q, r),
             units=UnitChecks(
                 gps_fix_age_s=None
                 if est.orbit.last_fix_ns is None
@@ -293,14 +289,11 @@ class FlightSoftware:
                 magnetometer_rejection=est.magnetometer_rejection
                 if est.magnetometer_rejections > mag_rejected
                 else "",
-                loop_telemetry=[i for _, i in frame.samples["loop_telemetry"]],
-                loop_command_in_force=self.currents_in_force,
             ),
+            loop_telemetry=[i for _, i in frame.samples["loop_telemetry"]],
+            loop_command_in_force=self.currents_in_force,
         ):
             acks += self.modes.fdir(event, now_s)
-        self.fdir_warnings += len(self.fdir.warnings)
-        if self.fdir.warnings:
-            self.last_fdir_warning = self.fdir.warnings[-1]
         acks += self.modes.hold(self.fdir.active, now_s)
 
         target = self._target_eci(r, v)
@@ -380,8 +373,8 @@ class FlightSoftware:
             acks=acks,
             estimator_reacquisitions=int(est.reacquisitions),
             estimator_event=est.last_event,
-            fdir_warnings=self.fdir_warnings,
-            last_fdir_warning=self.last_fdir_warning,
+            fdir_warnings=self.fdir.warning_count,
+            last_fdir_warning=self.fdir.last_warning,
             active_faults=sorted(self.fdir.active) + sorted(self.fdir.active_warnings),
         )
 

@@ -12,6 +12,7 @@ from membrane_sil.commands import (
     ModeRequest,
     validate,
 )
+from membrane_sil.params import is_number
 
 ENTRY_KEYS = {"t", "mode", "target", "uplink_t"}
 TARGET_KEYS = {"frame", "direction", "latitude_deg", "longitude_deg", "altitude_m"}
@@ -97,7 +98,7 @@ def uplink_times(entries: list[Any]) -> list[float | None]:
         if u is None:
             out.append(None)
             continue
-        if not isinstance(u, (int, float)) or isinstance(u, bool) or u < 0:
+        if not is_number(u) or u < 0:
             raise TimelineError(f"ground.timeline[{i}].uplink_t: expected a sim time >= 0 s, got {u!r}")
         if not float(u) < float(e.get("t", 0.0)):
             raise TimelineError(

@@ -84,7 +84,12 @@ def _bag_key(bag: str | Path) -> tuple[Any, ...] | None:
         return None
 
 
-def _stamps(c: TopicColumns) -> FloatArray:
+def counter_changes(counts: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Rows where a cumulative counter (e.g. AcsStatus.fdir_events) changed, starting from 0."""
+    return np.nonzero(counts != np.concatenate(([0], counts[:-1])))[0]
+
+
+def stamps(c: TopicColumns) -> FloatArray:
     # as _t: int sec + int nanosec * 1e-9, in doubles
     sec = c.scalar("header.stamp.sec").astype(np.float64)
     return sec + c.scalar("header.stamp.nanosec").astype(np.float64) * 1e-9
@@ -110,7 +115,7 @@ def _load_columns(bag: str | Path) -> RunData:
         raise FastReadUnsupportedError("membrane positions that do not hold every corner (error path)")
     flat = (3 * corners[:, None] + np.arange(3)).ravel()
     data = RunData(
-        truth_t=_stamps(truth),
+        truth_t=stamps(truth),
         hub_attitude_eci=_vectors(truth, "hub_attitude_eci", "xyzw"),
         hub_rate_body=_vectors(truth, "hub_angular_velocity_body"),
         position_eci=_vectors(truth, "position_eci"),
@@ -126,17 +131,17 @@ def _load_columns(bag: str | Path) -> RunData:
         membrane_size_m=float(ref_c.scalar("membrane_size_m")[last]),
     )
     if len(status):
-        data.status_t = _stamps(status)
+        data.status_t = stamps(status)
         data.mode = status.scalar("mode").astype(np.int64)
         data.target_eci = _vectors(status, "target_spin_axis_eci")
         data.estimated_error_deg = status.scalar("pointing_error_estimated_deg").astype(np.float64)
         events = status.scalar("fdir_events").astype(np.int64)
-        changed = np.nonzero(events != np.concatenate(([0], events[:-1])))[0]
+        changed = counter_changes(events)
         data.fdir_t = list(
             zip(data.status_t[changed].tolist(), status.strings("last_fdir_event", changed), strict=True)
         )
     if len(estimates):
-        data.estimate_t = _stamps(estimates)
+        data.estimate_t = stamps(estimates)
         data.estimate_q = _vectors(estimates, "orientation", "xyzw")
         data.estimate_cov = _equal_length_array(estimates, "covariance").astype(float).reshape(-1, 6, 6)
         data.estimate_valid = estimates.scalar("valid") != 0

@@ -116,14 +116,15 @@ class StatusEvent:
 
 def status_events(bag: Path) -> list[StatusEvent]:
     """FDIR events and warnings from /acs/status, with the monitors active at that step."""
+    import numpy as np
+
+    from sil.analysis import counter_changes, stamps
     from sil.bag import read_columns
 
     c = read_columns(bag, ["/acs/status"])["/acs/status"]
     if not len(c):
         return []
-    import numpy as np
-
-    t = c.scalar("header.stamp.sec").astype(float) + 1e-9 * c.scalar("header.stamp.nanosec").astype(float)
+    t = stamps(c)
     modes = c.scalar("mode").astype(int)
     out: list[StatusEvent] = []
     for kind, count_path, text_path in (
@@ -134,7 +135,7 @@ def status_events(bag: Path) -> list[StatusEvent]:
             counts = c.scalar(count_path).astype(np.int64)
         except KeyError:  # a bag from before warnings existed
             continue
-        rows = np.nonzero(counts != np.concatenate(([0], counts[:-1])))[0]
+        rows = counter_changes(counts)
         texts = c.strings(text_path, rows)
         try:
             active = c.strings("active_faults", rows)

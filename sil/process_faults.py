@@ -37,7 +37,8 @@ class ProcessFault:
     duration_s: float
 
 
-def parse_process_faults(entries: Any, run_duration_s: float | None = None) -> list[ProcessFault]:
+def parse_process_faults(entries: Any) -> list[ProcessFault]:
+    """Validate the entries (their times against the run's duration: sil/scenario.py)."""
     if not isinstance(entries, list):
         raise ProcessFaultError(f"process_faults: expected a list, got {entries!r}")
     out = []
@@ -60,10 +61,6 @@ def parse_process_faults(entries: Any, run_duration_s: float | None = None) -> l
         t: Any = e.get("t")
         if not is_number(t) or t < 0:
             raise ProcessFaultError(f"{where}.t: expected a time >= 0 s, got {t!r}")
-        if run_duration_s is not None and t >= run_duration_s:
-            raise ProcessFaultError(
-                f"{where}.t: {t:g} s is not before the end of the run ({run_duration_s:g} s)"
-            )
         duration: Any = e.get("duration_s")
         if kind == "stall" and (not is_number(duration) or duration <= 0):
             raise ProcessFaultError(f"{where}.duration_s: a stall needs a duration > 0 s, got {duration!r}")

@@ -144,37 +144,30 @@ def _check_semantics(data: Mapping[str, Any], plant: dict[str, Any], nodes: Mapp
     """What the schemas cannot see: the parsers the nodes themselves run at start-up, run here too."""
     from ground_node.timeline import TimelineError, parse_timeline
     from sensors_node.models.suite import parse_faults
+    from sil.process_faults import ProcessFaultError, parse_process_faults
     from sim_node.actuator_faults import ActuatorFaultError, parse_actuator_faults
 
-    duration = float(data["duration_s"])
     try:
         parse_timeline(nodes["ground"]["timeline"])
         loops = nodes.get("acs", {}).get("loop_count")
-        parsed = parse_actuator_faults(data["actuator_faults"], loops if isinstance(loops, int) else None)
-        for k, f in enumerate(parsed):
-            if f.start_s >= duration:
-                raise ScenarioError(
-                    f"actuator_faults[{k}].t: {f.start_s:g} s is not before the end of the run "
-                    f"({duration:g} s)"
-                )
-    except (TimelineError, ActuatorFaultError) as e:
+        actuator = parse_actuator_faults(data["actuator_faults"], loops if isinstance(loops, int) else None)
+        process = parse_process_faults(data["process_faults"])
+    except (TimelineError, ActuatorFaultError, ProcessFaultError) as e:
         raise ScenarioError(str(e)) from e
     try:
-        entries = parse_faults(nodes["sensors"]["faults"])
+        sensor = parse_faults(nodes["sensors"]["faults"])
     except ValueError as e:
         raise ScenarioError(f"sensors.{e}") from e
-    for entry in entries:
-        if entry.start_ns >= round(duration * 1e9):
-            raise ScenarioError(
-                f"sensors.faults[{entry.index}].t: {entry.start_ns * 1e-9:g} s is not before the end of "
-                f"the run ({duration:g} s)"
-            )
-    from sil.process_faults import ProcessFaultError, parse_process_faults
-
-    try:
-        parse_process_faults(data["process_faults"], duration)
-    except ProcessFaultError as e:
-        raise ScenarioError(str(e)) from e
+    # a fault that would begin at or after the end of the run is a typo, not a no-op
+    duration = float(data["duration_s"])
+    starts = [
+        *((f"actuator_faults[{k}]", f.start_s) for k, f in enumerate(actuator)),
+        *((f"process_faults[{f.index}]", f.t_s) for f in process),
+        *((f"sensors.faults[{e.index}]", e.start_ns * 1e-9) for e in sensor),
+    ]
+    for where, t in starts:
+        if t >= duration:
+            raise ScenarioError(f"{where}.t: {t:g} s is not before the end of the run ({duration:g} s)")
     if data["plant_model"] == "membrane":
         _check_membrane_parameters(plant)
     from sil.knowledge import check_knowledge

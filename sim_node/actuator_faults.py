@@ -35,9 +35,9 @@ class ActuatorFaultError(ValueError):
 class ActuatorFault:
     start_s: float
     end_s: float
-    axis: int  # MTQ axis, or loop index
+    index: int  # MTQ axis (0, 1, 2), or loop index
     kind: str
-    value_am2: float | None  # the stuck value: A m^2 (MTQ) or A (loop)
+    value: float | None  # the stuck value: A m^2 (MTQ) or A (loop); None: the value when it began
     actuator: str = "mtq"
 
 
@@ -100,13 +100,13 @@ class ActuatorFaults:
         out = np.array(commanded, dtype=float)
         last = self.last_output[actuator]
         for f in self.faults:
-            if f.actuator == actuator and f.start_s <= time_s + 1e-9 < f.end_s and f.axis < out.size:
+            if f.actuator == actuator and f.start_s <= time_s + 1e-9 < f.end_s and f.index < out.size:
                 if f.kind == "off":
-                    out[f.axis] = 0.0
+                    out[f.index] = 0.0
                 else:
-                    if f.value_am2 is None:
-                        f.value_am2 = 0.0 if last is None else float(last[f.axis])
-                    out[f.axis] = f.value_am2
+                    if f.value is None:
+                        f.value = 0.0 if last is None else float(last[f.index])
+                    out[f.index] = f.value
         self.last_output[actuator] = out
         return out
 

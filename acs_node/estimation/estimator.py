@@ -273,12 +273,12 @@ class AttitudeEstimator:
         b_ref = self.field.field_eci(rv[0], t_ns * 1e-9)
         self.last_field_reference = (int(t_ns), b_ref)  # FDIR's attitude check reuses it
         # field-magnitude check, attitude-free: |b| against the model's |B| at the known position
-        miss = abs(float(np.linalg.norm(b)) - float(np.linalg.norm(b_ref)))
+        b_norm, ref_norm = float(np.linalg.norm(b)), float(np.linalg.norm(b_ref))
         self.magnetometer_rejection = ""
-        if 0.0 < self.mag_magnitude_gate_t < miss:
+        if 0.0 < self.mag_magnitude_gate_t < abs(b_norm - ref_norm):
             self.magnetometer_rejections += 1
             self.magnetometer_rejection = (
-                f"sample rejected: |B| {np.linalg.norm(b):.3g} T, the model {np.linalg.norm(b_ref):.3g} T "
+                f"sample rejected: |B| {b_norm:.3g} T, the model {ref_norm:.3g} T "
                 f"(gate {self.mag_magnitude_gate_t:.2g} T)"
             )
             return

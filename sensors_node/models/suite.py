@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from membrane_sil.params import decode_ros_value
+from membrane_sil.params import decode_ros_value, is_number
 from sensors_node.models.base import SensorModel
 from sensors_node.models.errors import Fault
 from sensors_node.models.gps import GpsModel
@@ -92,12 +92,12 @@ def parse_faults(faults: Any) -> list[TimelineEntry]:
                 raise ValueError(f"faults[{k}] needs '{key}'")
         if e["sensor"] not in SENSORS:
             raise ValueError(f"faults[{k}].sensor '{e['sensor']}' is not one of {', '.join(SENSORS)}")
+        if not is_number(e["t"]) or e["t"] < 0:
+            raise ValueError(f"faults[{k}].t must be a time >= 0 s, got {e['t']!r}")
         t0 = float(e["t"])
         dur = e.get("duration_s")
-        if dur is not None and float(dur) <= 0.0:
-            raise ValueError(f"faults[{k}].duration_s must be > 0")
-        if not isinstance(e["t"], (int, float)) or isinstance(e["t"], bool) or e["t"] < 0:
-            raise ValueError(f"faults[{k}].t must be a time >= 0 s, got {e['t']!r}")
+        if dur is not None and (not is_number(dur) or dur <= 0.0):
+            raise ValueError(f"faults[{k}].duration_s must be > 0, got {dur!r}")
         params = {p: v for p, v in e.items() if p not in _TIMELINE_KEYS}
         if "axis" in params and not MODEL_CLASSES[str(e["sensor"])].vector_key:
             raise ValueError(f"faults[{k}].axis: sensor '{e['sensor']}' has no axes")

@@ -3,6 +3,7 @@ gate, a one-axis stuck sensor, plant-side loop faults and the process faults `si
 
 from __future__ import annotations
 
+import re
 import signal
 import subprocess
 import sys
@@ -24,10 +25,28 @@ MU = 3.98199e14
 R0, V0 = np.array([7.378e6, 0.0, 0.0]), np.array([0.0, 7347.0, 0.0])
 
 
-def check(f: Fdir, k: int, units: UnitChecks) -> list[str]:
+def check(
+    f: Fdir,
+    k: int,
+    units: UnitChecks | None = None,
+    loops: list[np.ndarray] | None = None,
+    cmd: np.ndarray | None = None,
+) -> list[str]:
     t = k * 100_000_000
+    zero = np.zeros(3)
+    rate = np.array([0.0, 0.0, 0.1])
     return f.check(
-        t, np.array([0.0, 0.0, 0.1]), gyro_sample(t), [t], [t], [], np.zeros(3), False, None, units
+        t,
+        rate,
+        gyro_sample(t),
+        [t],
+        [t],
+        [],
+        zero,
+        False,
+        units=units,
+        loop_telemetry=loops,
+        loop_command_in_force=cmd,
     )
 
 
@@ -35,19 +54,15 @@ def test_open_loop_is_an_actuator_fault_that_holds_safe() -> None:
     f = Fdir(FDIR)
     cmd = np.array([-1.5, -1.5, -1.5, -1.5])
     ok = [cmd + 0.01]
-    assert all(check(f, k, UnitChecks(loop_telemetry=ok, loop_command_in_force=cmd)) == [] for k in range(5))
+    assert all(check(f, k, loops=ok, cmd=cmd) == [] for k in range(5))
     open_loop = [np.array([0.0, -1.5, -1.5, -1.5])]
-    events = [
-        e
-        for k in range(5, 12)
-        for e in check(f, k, UnitChecks(loop_telemetry=open_loop, loop_command_in_force=cmd))
-    ]
+    events = [e for k in range(5, 12) for e in check(f, k, loops=open_loop, cmd=cmd)]
     assert events == ["actuator fault: loop 0 commanded -1.50 A, measured 0.00 A"]
     assert "loop" in f.active
     # zero command (SAFE): an open loop is not observable, the fault clears after clear_time_s
     zero = np.zeros(4)
     for k in range(12, 12 + round(FDIR["clear_time_s"] / 0.1) + 2):
-        check(f, k, UnitChecks(loop_telemetry=[zero], loop_command_in_force=zero))
+        check(f, k, loops=[zero], cmd=zero)
     assert "loop" not in f.active
 
 
@@ -66,6 +81,7 @@ def test_gps_and_magnetometer_are_warnings_that_keep_the_mode() -> None:
     assert f.warnings == []  # one event per warning while it stays active
     assert check(f, 3, UnitChecks(gps_fix_age_s=None, gps_rejection="fix rejected: 5000 m")) == []
     assert f.warnings == ["GPS: fix rejected: 5000 m"]
+    assert f.warning_count == 3 and f.last_warning == "GPS: fix rejected: 5000 m"
 
 
 def test_gps_gate_rejects_a_jump_grows_with_the_fix_age_and_believes_a_persistent_one() -> None:
@@ -116,7 +132,7 @@ def test_one_stuck_gyro_axis_holds_that_axis_only() -> None:
     ],
 )
 def test_bad_sensor_fault_entries_name_the_entry(entry: dict, message: str) -> None:
-    with pytest.raises(ValueError, match=message.replace("[", r"\[").replace("]", r"\]")):
+    with pytest.raises(ValueError, match=re.escape(message)):
         parse_faults([entry])
 
 
@@ -148,20 +164,19 @@ def test_loop_faults_open_and_stuck() -> None:
 
 
 def test_process_fault_entries_are_checked() -> None:
-    assert parse_process_faults([{"t": 5, "node": "acs_node", "kind": "kill"}], 10.0)[0].node == "acs_node"
+    assert parse_process_faults([{"t": 5, "node": "acs_node", "kind": "kill"}])[0].node == "acs_node"
     for bad, fragment in (
         ([{"t": 5, "node": "acs", "kind": "kill"}], "process_faults[0].node"),
         ([{"t": 5, "node": "acs_node", "kind": "hang"}], "expected kill or stall"),
         ([{"t": 5, "node": "acs_node", "kind": "stall"}], "a stall needs a duration"),
         ([{"t": 5, "node": "acs_node", "kind": "kill", "duration_s": 2}], "a kill has no duration"),
-        ([{"t": 50, "node": "acs_node", "kind": "kill"}], "not before the end of the run (10 s)"),
         ([{"t": 5, "node": "acs_node", "kind": "kill", "when": 1}], "unknown key 'when'"),
     ):
         with pytest.raises(
             ProcessFaultError,
-            match=fragment.replace("[", r"\[").replace("]", r"\]").replace("(", r"\(").replace(")", r"\)"),
+            match=re.escape(fragment),
         ):
-            parse_process_faults(bad, 10.0)
+            parse_process_faults(bad)
 
 
 def test_the_injector_stalls_then_continues_and_kills() -> None:
