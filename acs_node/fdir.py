@@ -110,6 +110,7 @@ class Fdir:
     gyro_last: FloatArray | None = None
     gyro_repeats: FloatArray = field(default_factory=lambda: np.zeros(3, dtype=int))
     residuals_deg: deque[tuple[int, float]] = field(default_factory=deque)
+    residual_sum_deg: float = 0.0  # sum over residuals_deg, kept as samples enter and leave the window
 
     def __post_init__(self) -> None:
         clear_ns = round(float(self.p["clear_time_s"]) * 1e9)
@@ -313,13 +314,17 @@ class Fdir:
             na, nb = float(np.linalg.norm(a)), float(np.linalg.norm(b))
             if na > 0.0 and nb > 0.0 and math.isfinite(na) and math.isfinite(nb):
                 cos = max(-1.0, min(1.0, float(a @ b) / (na * nb)))
-                self.residuals_deg.append((now_ns, math.degrees(math.acos(cos))))
+                residual = math.degrees(math.acos(cos))
+                self.residuals_deg.append((now_ns, residual))
+                self.residual_sum_deg += residual
         # no estimate or no sample this step: nothing added (a filter that keeps re-initialising is
         # still judged on the samples it does give)
         while self.residuals_deg and self.residuals_deg[0][0] <= now_ns - window_ns:
-            self.residuals_deg.popleft()
+            self.residual_sum_deg -= self.residuals_deg.popleft()[1]
+        if not self.residuals_deg:
+            self.residual_sum_deg = 0.0  # no rounding left over from the samples that left
         full = len(self.residuals_deg) >= 10 and now_ns - self.residuals_deg[0][0] >= 0.9 * window_ns
-        mean = float(np.mean([r for _, r in self.residuals_deg])) if self.residuals_deg else 0.0
+        mean = self.residual_sum_deg / len(self.residuals_deg) if self.residuals_deg else 0.0
         self._update(
             now_ns,
             "attitude_check",

@@ -1,25 +1,24 @@
 """acs_node: thin rclpy adapter around `FlightSoftware`.
 
-Buffers /sensors/* until /sensors/sync(k) says step k is complete (cumulative counts per
-topic), runs one flight-software cycle, and publishes /acs/actuator_cmd(k), /acs/status and
-/acs/attitude_estimate. Ground commands (/ground/mode_cmd) are acknowledged on /acs/mode_ack.
+Each /sensors/frame(k) holds all of step k's measurements: one flight-software cycle per frame,
+then /acs/actuator_cmd(k), /acs/status and /acs/attitude_estimate. Ground commands
+(/ground/mode_cmd) are acknowledged on /acs/mode_ack.
 Never subscribes to /truth/* and never imports sim_node.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 from acs_node.fdir import WARNINGS
 from acs_node.flight_software import ControlOutput, FlightSoftware
-from acs_node.inputs import StepAssembler, mode_request
+from acs_node.inputs import mode_request, sensor_frame
 from membrane_sil import rosnode, simtime
 from membrane_sil import viz_msgs as viz
 from membrane_sil.commands import MODE_NAMES
-from membrane_sil.topics import ACS, GRAPH_NODES, SENSOR_TOPICS
+from membrane_sil.topics import ACS, GRAPH_NODES, SENSOR_FRAME_TOPIC
 
 
 def _vec(v: Any, a: Any) -> None:
@@ -52,10 +51,7 @@ class AcsNode:
         period_ns = simtime.period_ns(float(cfg["period_s"]))
         self.viz_every = simtime.every_steps(float(cfg.get("viz_period_s", 0.0)), period_ns)
         self.diagnostics = rosnode.DiagnosticsPublisher(self.endpoints.pubs["/diagnostics"])
-        self.steps = StepAssembler(SENSOR_TOPICS)
-        for topic in SENSOR_TOPICS:
-            rosnode.subscribe(node, topic, self._sensor_callback(topic))
-        rosnode.subscribe(node, "/sensors/sync", self._on_sync)
+        rosnode.subscribe(node, SENSOR_FRAME_TOPIC, self._on_frame)
         rosnode.subscribe(node, "/ground/mode_cmd", self._on_mode_cmd)
         self.ready_pub = rosnode.ready_publisher(node)
         self.last_step_ns = 0
@@ -72,26 +68,14 @@ class AcsNode:
         )
 
     # -- inputs ---------------------------------------------------------------------------
-    def _sensor_callback(self, topic: str) -> Callable[[Any], None]:
-        return lambda msg: self._on_sensor(topic, msg)
-
-    def _on_sensor(self, topic: str, msg: Any) -> None:
-        self.steps.add_sensor(topic, msg)
-        self._process()
-
-    def _on_sync(self, msg: Any) -> None:
-        self.steps.add_sync(msg)
-        self._process()
+    def _on_frame(self, msg: Any) -> None:
+        out = self.fs.step(sensor_frame(msg))
+        self.last_step_ns = out.time_ns
+        self.last_step = out.step
+        self._publish(out)
 
     def _on_mode_cmd(self, msg: Any) -> None:
         self._publish_acks(self.fs.command(mode_request(msg), self.last_step_ns))
-
-    def _process(self) -> None:
-        for frame in self.steps.frames():
-            out = self.fs.step(frame)
-            self.last_step_ns = out.time_ns
-            self.last_step = out.step
-            self._publish(out)
 
     def _publish(self, out: ControlOutput) -> None:
         c = self._cmd
@@ -99,7 +83,8 @@ class AcsNode:
         c.header.frame_id = "body"
         c.step = out.step
         _vec(c.mtq_dipole, out.mtq_dipole)
-        c.loop_currents = [float(x) for x in out.loop_currents]
+        currents = [float(x) for x in out.loop_currents]
+        c.loop_currents = currents
         c.mode = out.mode
         self.endpoints.pubs["/acs/actuator_cmd"].publish(c)
         s = self._status
@@ -108,6 +93,8 @@ class AcsNode:
         s.estimator_valid = out.estimator_valid
         s.pointing_error_estimated_deg = float(out.pointing_error_deg)
         _vec(s.target_spin_axis_eci, out.target_spin_axis_eci)
+        _vec(s.mtq_dipole_commanded, out.mtq_dipole)
+        s.loop_currents_commanded = currents
         s.saturation_time_s = float(out.saturation_time_s)
         s.fdir_events, s.last_fdir_event = out.fdir_events, out.last_fdir_event
         s.rejected_commands = out.rejected_commands

@@ -42,8 +42,6 @@ class GroundNode:
         self.acks: dict[int, list[Any]] = {}
         rosnode.subscribe(node, "/acs/mode_ack", self._on_ack)
         rosnode.subscribe(node, "/acs/status", self._on_status, rosnode.TELEMETRY_QOS)
-        rosnode.subscribe(node, "/acs/actuator_cmd", self._on_actuator_cmd, rosnode.TELEMETRY_QOS)
-        self.last_actuator_cmd: Any = None
         self.onboard_time_ns = 0  # sim time of the newest /acs/status: ground's knowledge of on-board time
         self.telemetry_period_s = float(cfg.get("telemetry_period_s", 10.0))
         self.next_telemetry_s = 0.0
@@ -136,7 +134,7 @@ class GroundNode:
             self.last_reacquisitions = msg.estimator_reacquisitions
         if t >= self.next_telemetry_s:
             self.next_telemetry_s = t + self.telemetry_period_s
-            cmd = self.last_actuator_cmd
+            dipole = msg.mtq_dipole_commanded
             self._event(
                 t=t,
                 event="telemetry",
@@ -144,10 +142,8 @@ class GroundNode:
                 estimator_valid=bool(msg.estimator_valid),
                 pointing_error_estimated_deg=round(float(msg.pointing_error_estimated_deg), 6),
                 saturation_time_s=round(float(msg.saturation_time_s), 3),
-                mtq_dipole_am2=None
-                if cmd is None
-                else [round(c, 3) for c in (cmd.mtq_dipole.x, cmd.mtq_dipole.y, cmd.mtq_dipole.z)],
-                loop_currents_a=None if cmd is None else [round(float(c), 4) for c in cmd.loop_currents],
+                mtq_dipole_am2=[round(c, 3) for c in (dipole.x, dipole.y, dipole.z)],
+                loop_currents_a=[round(float(c), 4) for c in msg.loop_currents_commanded],
                 fdir_events=int(msg.fdir_events),
             )
 
@@ -167,9 +163,6 @@ class GroundNode:
             "onboard_time_s": f"{self.onboard_time_ns * 1e-9:.1f}",
         }
         return [(GROUND, rosnode.WARN if rejected else rosnode.OK, message, values)]
-
-    def _on_actuator_cmd(self, msg: Any) -> None:
-        self.last_actuator_cmd = msg
 
     def upload_timeline(self) -> bool:
         from membrane_sil_interfaces.msg import ModeCommand

@@ -217,9 +217,12 @@ TELEMETRY_QOS = QoSProfile(
 _SUBSCRIPTIONS: dict[int, list[tuple[str, Any]]] = {}  # id(node) -> its graph subscriptions (matched())
 
 
-def subscribe(node: Node, name: str, callback: Callable[[Any], None], qos: QoSProfile | None = None) -> Any:
+def subscribe(
+    node: Node, name: str, callback: Callable[[Any], None], qos: QoSProfile | None = None, raw: bool = False
+) -> Any:
+    """A graph subscription (counted by `Endpoints.matched`); raw: the callback gets the CDR bytes."""
     topic = BY_NAME[name]
-    sub = node.create_subscription(msg_class(topic.msgtype), name, callback, qos or qos_for(topic))
+    sub = node.create_subscription(msg_class(topic.msgtype), name, callback, qos or qos_for(topic), raw=raw)
     _SUBSCRIPTIONS.setdefault(id(node), []).append((name, sub))
     return sub
 

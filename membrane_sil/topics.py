@@ -2,7 +2,7 @@
 
 Nodes create their endpoints from this table; the start-up handshake uses it to know how
 many subscribers each publisher must have matched before the first lockstep step, and the
-recorder records every topic listed here.
+recorder records every topic it lists the recorder as a reader of (`RECORDED`).
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ class Topic:
     latched: bool = False  # published once, transient local (late joiners get it)
     late_joiner_depth: int = 0  # > 0: transient local, the last N samples reach a reader that joins later
     also_published_by: tuple[str, ...] = ()  # further publishers of a shared topic (/tf, /diagnostics)
+    on_demand: bool = False  # published only while some reader is matched (a tool's topic)
 
     @property
     def publishers(self) -> tuple[str, ...]:
@@ -48,28 +49,24 @@ TOPICS: tuple[Topic, ...] = (
         latched=True,
     ),
     Topic("/sim/diagnostics", "diagnostic_msgs/msg/DiagnosticArray", SIM, (RECORDER,)),
-    Topic("/sensors/imu", "sensor_msgs/msg/Imu", SENSORS, (ACS, RECORDER)),
-    Topic("/sensors/magnetometer", "sensor_msgs/msg/MagneticField", SENSORS, (ACS, RECORDER)),
-    Topic(
-        "/sensors/star_tracker", "membrane_sil_interfaces/msg/StarTrackerAttitude", SENSORS, (ACS, RECORDER)
+    # The step's measurements, all in one message (SensorFrame.msg): acs_node's only input per step.
+    Topic("/sensors/frame", "membrane_sil_interfaces/msg/SensorFrame", SENSORS, (ACS, RECORDER)),
+    # Each unit on its standard topic, for tools: published only while a reader is matched (off the
+    # lockstep path, not recorded: the bag holds the same messages in /sensors/frame).
+    *(
+        Topic(name, msgtype, SENSORS, (), lockstep=False, on_demand=True)
+        for name, msgtype in (
+            ("/sensors/imu", "sensor_msgs/msg/Imu"),
+            ("/sensors/star_tracker", "membrane_sil_interfaces/msg/StarTrackerAttitude"),
+            ("/sensors/magnetometer", "sensor_msgs/msg/MagneticField"),
+            ("/sensors/gps", "membrane_sil_interfaces/msg/GpsSolution"),
+            ("/sensors/membrane_camera", "membrane_sil_interfaces/msg/MembraneCameraObservation"),
+            ("/sensors/sun", "membrane_sil_interfaces/msg/SunSensor"),
+            ("/sensors/mtq_telemetry", "geometry_msgs/msg/Vector3Stamped"),
+            ("/sensors/loop_telemetry", "membrane_sil_interfaces/msg/LoopCurrentTelemetry"),
+        )
     ),
-    Topic("/sensors/gps", "membrane_sil_interfaces/msg/GpsSolution", SENSORS, (ACS, RECORDER)),
-    Topic("/sensors/sun", "membrane_sil_interfaces/msg/SunSensor", SENSORS, (ACS, RECORDER)),
-    Topic(
-        "/sensors/membrane_camera",
-        "membrane_sil_interfaces/msg/MembraneCameraObservation",
-        SENSORS,
-        (ACS, RECORDER),
-    ),
-    Topic("/sensors/mtq_telemetry", "geometry_msgs/msg/Vector3Stamped", SENSORS, (ACS, RECORDER)),
-    Topic(
-        "/sensors/loop_telemetry",
-        "membrane_sil_interfaces/msg/LoopCurrentTelemetry",
-        SENSORS,
-        (ACS, RECORDER),
-    ),
-    Topic("/sensors/sync", "membrane_sil_interfaces/msg/StepSync", SENSORS, (ACS, RECORDER)),
-    Topic("/acs/actuator_cmd", "membrane_sil_interfaces/msg/ActuatorCommand", ACS, (SIM, GROUND, RECORDER)),
+    Topic("/acs/actuator_cmd", "membrane_sil_interfaces/msg/ActuatorCommand", ACS, (SIM, RECORDER)),
     Topic("/acs/attitude_estimate", "membrane_sil_interfaces/msg/AttitudeEstimate", ACS, (RECORDER,)),
     Topic("/acs/status", "membrane_sil_interfaces/msg/AcsStatus", ACS, (GROUND, RECORDER)),
     # transient local: `sil cmd` joins a running graph, and its reader seeing the ACS writer does not mean
@@ -96,14 +93,16 @@ TOPICS: tuple[Topic, ...] = (
 )
 
 BY_NAME: dict[str, Topic] = {t.name: t for t in TOPICS}
+# what the recorder subscribes to and the bag holds: every topic but the on-demand tool copies
+RECORDED: tuple[Topic, ...] = tuple(t for t in TOPICS if RECORDER in t.subscribers)
 
 READY_TOPIC = "/sil/ready"
 SEND_COMMAND_SERVICE = "/ground/send_command"  # membrane_sil_interfaces/srv/SendModeCommand
 READY_MSGTYPE = "membrane_sil_interfaces/msg/NodeReady"
 
-SENSOR_TOPICS: tuple[str, ...] = tuple(
-    t.name for t in TOPICS if t.publisher == SENSORS and t.name != "/sensors/sync"
-)
+SENSOR_FRAME_TOPIC = "/sensors/frame"
+# each sensor's own topic (for tools; the graph itself exchanges /sensors/frame)
+SENSOR_TOPICS: tuple[str, ...] = tuple(t.name for t in TOPICS if t.publisher == SENSORS and t.on_demand)
 
 
 def published_by(node: str) -> tuple[Topic, ...]:

@@ -1,42 +1,20 @@
-"""sensors_node: thin rclpy adapter. Truth in (/truth/state), measurements out (/sensors/*).
+"""sensors_node: thin rclpy adapter. Truth in (/truth/state), measurements out.
 
-After publishing everything due at step k it sends /sensors/sync(k) with the cumulative
-count per topic, so acs_node knows when it has all of step k whatever the delivery order.
+Per step k, every sample the suite takes is one element of /sensors/frame(k) (SensorFrame.msg), the
+one message acs_node needs for the step. A unit's samples also go out on its standard topic
+(/sensors/imu, ...) while a reader (a tool) is matched there.
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from membrane_sil import rosnode
-from membrane_sil.sensor_channels import BY_SENSOR
-from membrane_sil.topics import GRAPH_NODES, SENSOR_TOPICS, SENSORS
+from membrane_sil.sensor_channels import BY_SENSOR, CHANNELS
+from membrane_sil.topics import GRAPH_NODES, SENSOR_FRAME_TOPIC, SENSOR_TOPICS, SENSORS
 from sensors_node.models import SensorSuite
-from sensors_node.types import Measurement, TruthSample
-
-
-def truth_sample(msg: Any) -> TruthSample:
-    q = msg.hub_attitude_eci
-    w, r, v, b = msg.hub_angular_velocity_body, msg.position_eci, msg.velocity_eci, msg.magnetic_field_body
-    return TruthSample(
-        time_ns=rosnode.stamp_ns(msg.header),
-        hub_attitude_eci=np.array([q.x, q.y, q.z, q.w]),
-        hub_angular_velocity_body=np.array([w.x, w.y, w.z]),
-        position_eci=np.array([r.x, r.y, r.z]),
-        velocity_eci=np.array([v.x, v.y, v.z]),
-        magnetic_field_body=np.array([b.x, b.y, b.z]),
-        membrane_positions_body=np.asarray(msg.membrane_positions_body, dtype=float).reshape(-1, 3),
-        sun_direction_eci=np.array(
-            [msg.sun_direction_eci.x, msg.sun_direction_eci.y, msg.sun_direction_eci.z]
-        ),
-        in_eclipse=bool(msg.in_eclipse),
-        mtq_dipole_applied=np.array(
-            [msg.mtq_dipole_applied.x, msg.mtq_dipole_applied.y, msg.mtq_dipole_applied.z]
-        ),
-        loop_currents_applied=np.asarray(msg.loop_currents_applied, dtype=float),
-    )
+from sensors_node.truth_cdr import decode_truth
+from sensors_node.types import Measurement
 
 
 class SensorsNode:
@@ -46,39 +24,48 @@ class SensorsNode:
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
         self.executor = rosnode.make_executor()
         self.executor.add_node(node)
-        self.endpoints = rosnode.Endpoints(node, [*SENSOR_TOPICS, "/sensors/sync", "/diagnostics"])
+        self.endpoints = rosnode.Endpoints(node, [SENSOR_FRAME_TOPIC, *SENSOR_TOPICS, "/diagnostics"])
         self.diagnostics = rosnode.DiagnosticsPublisher(self.endpoints.pubs["/diagnostics"])
-        self.counts = dict.fromkeys(SENSOR_TOPICS, 0)
-        rosnode.subscribe(node, "/truth/state", self._on_truth)
+        self.counts = dict.fromkeys(BY_SENSOR, 0)  # samples published per unit
+        rosnode.subscribe(node, "/truth/state", self._on_truth, raw=True)  # read by truth_cdr
         self.ready_pub = rosnode.ready_publisher(node)
-        # one message per topic, refilled for every sample (each channel writes all the fields it owns;
-        # publish copies at once): no message construction on the step path
-        self.msgs = {t: rosnode.msg_class(rosnode.BY_NAME[t].msgtype)() for t in SENSOR_TOPICS}
-        from membrane_sil_interfaces.msg import StepSync
+        from membrane_sil_interfaces.msg import SensorFrame
 
-        self.sync = StepSync()
-        self.sync.topics = list(self.counts)
+        # messages refilled for every step (publish copies at once): the frame, and per unit a pool of
+        # element messages that grows to the most samples the unit has had in one step
+        self.frame = SensorFrame()
+        self.pools: dict[str, list[Any]] = {c.sensor: [] for c in CHANNELS}
+        self.tool_pubs = {c.sensor: self.endpoints.pubs[c.topic] for c in CHANNELS}
 
-    def _to_msg(self, m: Measurement) -> tuple[str, Any]:
-        """The measurement's message, by its row of the channel table."""
+    def _element(self, m: Measurement, index: int) -> Any:
+        """The `index`-th message of the step for the measurement's unit, by its row of the channel table."""
         channel = BY_SENSOR[m.sensor]
-        msg = self.msgs[channel.topic]
+        pool = self.pools[m.sensor]
+        if index == len(pool):
+            pool.append(rosnode.msg_class(channel.msgtype)())
+        msg = pool[index]
         rosnode.stamp(msg.header, m.time_ns)
         msg.header.frame_id = channel.frame_id
         channel.to_message(m.value, msg)
-        return channel.topic, msg
+        return msg
 
-    def _on_truth(self, truth_msg: Any) -> None:
-        for m in self.suite.sample(truth_sample(truth_msg)):
-            topic, msg = self._to_msg(m)
-            self.endpoints.pubs[topic].publish(msg)
-            self.counts[topic] += 1
-        sync = self.sync
-        sync.header.stamp = truth_msg.header.stamp
-        sync.step = truth_msg.step
-        sync.published_counts = list(self.counts.values())
-        self.endpoints.pubs["/sensors/sync"].publish(sync)
-        t_ns = rosnode.stamp_ns(truth_msg.header)
+    def _on_truth(self, raw: bytes) -> None:
+        truth, step, t_ns = decode_truth(raw)
+        samples: dict[str, list[Any]] = {sensor: [] for sensor in self.pools}
+        for m in self.suite.sample(truth):
+            items = samples[m.sensor]
+            items.append(self._element(m, len(items)))
+        frame = self.frame
+        rosnode.stamp(frame.header, t_ns)
+        frame.step = step
+        for sensor, items in samples.items():
+            setattr(frame, sensor, items)
+            self.counts[sensor] += len(items)
+        self.endpoints.pubs[SENSOR_FRAME_TOPIC].publish(frame)
+        for sensor, items in samples.items():  # the tool copies, while a tool reads them
+            if items and self.tool_pubs[sensor].get_subscription_count():
+                for msg in items:
+                    self.tool_pubs[sensor].publish(msg)
         faults = tuple(self.suite.active_fault(name) for name in self.suite.models)
         levels = tuple(rosnode.OK if f is None else rosnode.WARN for f in faults)
         self.diagnostics.maybe_publish(t_ns, levels, lambda: self._statuses(faults))

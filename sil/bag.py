@@ -17,7 +17,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from membrane_sil.topics import TOPICS, Topic
+from membrane_sil.topics import RECORDED, Topic
 
 INTERFACES = "membrane_sil_interfaces"
 MSG_DIR = Path(__file__).resolve().parent.parent / "ros_ws" / "src" / INTERFACES / "msg"
@@ -90,7 +90,7 @@ class BagWriter:
     def __init__(
         self,
         path: str | Path,
-        topics: tuple[Topic, ...] = TOPICS,
+        topics: tuple[Topic, ...] = RECORDED,
         compress: bool = True,
         typestore: Any = None,
     ) -> None:

@@ -1,11 +1,11 @@
 """Open-loop replay of the flight software on a recorded bag (`sil replay BAG --acs`).
 
-The recorded sensor messages are regrouped into control steps by the recorded /sensors/sync
-barriers, ground commands are re-injected after the step the ACS had processed when it received
-them (ModeAck.received_after_step), and a fresh `FlightSoftware`, built from the parameters stored
-in the bag (optionally changed with `--set acs.key=value`), runs every step. Its commands, status
-and estimates are compared with the recorded ones: the same code gives identical output; changed
-code or parameters give a report of where (first step, field) and by how much (max |difference|).
+Each recorded /sensors/frame is one control step's inputs, ground commands are re-injected after
+the step the ACS had processed when it received them (ModeAck.received_after_step), and a fresh
+`FlightSoftware`, built from the parameters stored in the bag (optionally changed with
+`--set acs.key=value`), runs every step. Its commands, status and estimates are compared with the
+recorded ones: the same code gives identical output; changed code or parameters give a report of
+where (first step, field) and by how much (max |difference|).
 
 The re-run is a child process (`python -m sil.fsw_replay`) started with the nodes' environment
 (`ros_env.child_environment`: one BLAS thread). A multi-threaded BLAS sums in an order that depends
@@ -35,7 +35,7 @@ import numpy as np
 
 from membrane_sil import params as P
 from membrane_sil.ros_env import child_environment, die_with_parent
-from membrane_sil.topics import SENSOR_TOPICS
+from membrane_sil.topics import SENSOR_FRAME_TOPIC
 from sil.bag import custom_data, read_messages
 from sil.scenario import ScenarioError, merge_checked, parse_set
 
@@ -196,22 +196,19 @@ def replay_acs(bag: str | Path, sets: list[str] | tuple[str, ...] = ()) -> Repla
 def replay_acs_here(bag: str | Path, sets: list[str] | tuple[str, ...] = ()) -> ReplayReport:
     """The re-run in this process, with whatever numerics it has (replay_acs runs this in a child)."""
     from acs_node.flight_software import FlightSoftware
-    from acs_node.inputs import StepAssembler, mode_request
+    from acs_node.inputs import mode_request, sensor_frame
 
     params = recorded_acs_params(bag, sets)
     fs = FlightSoftware(params, float(params["period_s"]))
-    steps = StepAssembler(SENSOR_TOPICS)
-    syncs: list[Any] = []
+    frames: list[Any] = []
     recorded: dict[str, dict[int, Any]] = defaultdict(dict)
     commands: dict[int, Any] = {}
     received_after: dict[int, int] = {}
     estimate_index = 0
-    topics = [*SENSOR_TOPICS, "/sensors/sync", "/ground/mode_cmd", "/acs/mode_ack", *COMPARED]
+    topics = [SENSOR_FRAME_TOPIC, "/ground/mode_cmd", "/acs/mode_ack", *COMPARED]
     for topic, _, m in read_messages(bag, topics):
-        if topic in SENSOR_TOPICS:
-            steps.add_sensor(topic, m)
-        elif topic == "/sensors/sync":
-            syncs.append(m)
+        if topic == SENSOR_FRAME_TOPIC:
+            frames.append(m)
         elif topic == "/ground/mode_cmd":
             commands[int(m.command_id)] = m
         elif topic == "/acs/mode_ack":
@@ -221,8 +218,11 @@ def replay_acs_here(bag: str | Path, sets: list[str] | tuple[str, ...] = ()) -> 
             estimate_index += 1
         else:
             recorded[topic][int(m.step)] = m
-    if not syncs:
-        raise ValueError(f"{bag}: no /sensors/sync messages: cannot rebuild the control steps")
+    if not frames:
+        raise ValueError(
+            f"{bag}: no {SENSOR_FRAME_TOPIC} messages: no control steps to re-run (a bag recorded "
+            "before the sensor frame has its samples on one topic per sensor and cannot be replayed)"
+        )
     injections: dict[int, list[Any]] = defaultdict(list)
     for cid, msg in sorted(commands.items()):
         injections[received_after.get(cid, -1)].append(msg)
@@ -230,14 +230,12 @@ def replay_acs_here(bag: str | Path, sets: list[str] | tuple[str, ...] = ()) -> 
     last_step, last_ns = -1, 0
     for cmd in injections.get(-1, []):
         fs.command(mode_request(cmd), last_ns)
-    for sync in sorted(syncs, key=lambda s: int(s.step)):
-        steps.add_sync(sync)
-        for frame in steps.frames():
-            out = fs.step(frame)
-            outputs[out.step] = _outputs_as_messages(out)
-            last_step, last_ns = out.step, out.time_ns
-            for cmd in injections.get(last_step, []):
-                fs.command(mode_request(cmd), last_ns)
+    for msg in sorted(frames, key=lambda m: int(m.step)):
+        out = fs.step(sensor_frame(msg))
+        outputs[out.step] = _outputs_as_messages(out)
+        last_step, last_ns = out.step, out.time_ns
+        for cmd in injections.get(last_step, []):
+            fs.command(mode_request(cmd), last_ns)
     cut = 0
     if "sil.recovered" in custom_data(bag):
         # a recovered bag ends where its last complete chunk ended, which can be inside a step: after

@@ -1,6 +1,6 @@
 """Live view: the graph's topics served over the Foxglove WebSocket protocol (`sil run --foxglove`).
 
-The recorder already receives every topic of `membrane_sil.topics.TOPICS` as serialized CDR; it hands
+The recorder already receives every recorded topic (`topics.RECORDED`) as serialized CDR; it hands
 each message to `LiveView.forward`, which logs the bytes unchanged on a foxglove-sdk channel of that
 topic (message encoding "cdr", schema "ros2msg": the message definition with its dependencies, the
 same text the bag's MCAP schema records hold). Nothing is deserialised, so the cost per message is a
@@ -23,7 +23,7 @@ from collections import deque
 from collections.abc import Sequence
 from typing import Any
 
-from membrane_sil.topics import TOPICS, Topic
+from membrane_sil.topics import RECORDED, Topic
 
 HOST = "127.0.0.1"  # never another interface: nothing of a run is served off this machine
 DEFAULT_PORT = 8765  # Foxglove's default for a WebSocket connection
@@ -70,7 +70,7 @@ class LiveView:
     """
 
     def __init__(
-        self, port: int, typestore: Any, topics: Sequence[Topic] = TOPICS, name: str = "membrane_sil"
+        self, port: int, typestore: Any, topics: Sequence[Topic] = RECORDED, name: str = "membrane_sil"
     ) -> None:
         import foxglove
         from foxglove.websocket import Capability

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from typing import Any, Protocol
 
 from membrane_sil import rosnode
-from membrane_sil.topics import RECORDER, TOPICS
+from membrane_sil.topics import RECORDED, RECORDER
 from sil.bag import BagWriter
 
 
@@ -54,11 +54,11 @@ class Recorder:
         self._status: tuple[bytes, Any] | None = None
         self.sim_diagnostics: dict[str, str] = {}
         self.sim_final = threading.Event()
-        self.received = {t.name: 0 for t in TOPICS}
+        self.received = {t.name: 0 for t in RECORDED}
         self._truth_seen = 0
         self.first_state_monotonic: float | None = None  # wall clock (time.monotonic) of the first state
         self.error: str = ""
-        for topic in TOPICS:
+        for topic in RECORDED:
             self.node.create_subscription(
                 rosnode.msg_class(topic.msgtype),
                 topic.name,

@@ -45,8 +45,16 @@ class AllocationResult:
 
 
 def pinv(a: FloatArray, rcond: float) -> FloatArray:
-    out = np.linalg.pinv(a, rcond=rcond) if a.size else np.zeros((a.shape[1], a.shape[0]))
-    return np.asarray(out, dtype=np.float64)
+    """Moore-Penrose pseudo-inverse of a real 2-D `a`: numpy.linalg.pinv's operations in its order (the
+    same bits, tests/acs_control/test_pinv.py) without its generality (stacks, complex, rtol), which
+    costs more than the SVD itself at these sizes and runs every control step."""
+    if not a.size:
+        return np.zeros((a.shape[1], a.shape[0]))
+    u, s, vt = np.linalg.svd(np.asarray(a, dtype=np.float64), full_matrices=False)
+    large = s > rcond * np.max(s)
+    s = np.divide(1.0, s, where=large, out=s)
+    s[~large] = 0.0
+    return vt.T @ (s[:, None] * u.T)
 
 
 def clip_to_limits(u: ArrayLike, limits: ActuatorLimits) -> tuple[FloatArray, bool]:

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from membrane_sil.ros_env import die_with_parent, graph_environment
-from membrane_sil.topics import TOPICS
+from membrane_sil.topics import RECORDED
 from sil.bag import header_stamp_ns, make_typestore
 from sil.live_view import check_port_free, url
 from tests.foxglove_client import FoxgloveClient, free_port
@@ -52,7 +52,7 @@ def test_a_client_sees_every_channel_and_receives_the_graph_live(tmp_path: Path,
         )  # fmt: skip
         try:
             with FoxgloveClient.connect(url(port), timeout_s=90) as client:
-                assert client.wait_for(lambda: len(client.channels) == len(TOPICS), 30), client.channels
+                assert client.wait_for(lambda: len(client.channels) == len(RECORDED), 30), client.channels
                 assert client.server_info["name"] == "membrane_sil: maneuver_10deg"
                 for topic in WATCHED:
                     ch = client.channels[topic]
@@ -95,8 +95,9 @@ def test_a_client_sees_every_channel_and_receives_the_graph_live(tmp_path: Path,
     rc, output, plain = sil_run(tmp_path / "plain", ros_domain, *SETS)
     assert rc == 0, output
     live_bag, plain_bag = _bag_bytes(Path(s["bag"])), _bag_bytes(Path(plain["bag"]))
-    assert set(live_bag) == set(plain_bag) == {t.name for t in TOPICS}
-    shared = {t.name for t in TOPICS if t.also_published_by}  # several writers: equal stamps in arrival order
+    assert set(live_bag) == set(plain_bag) == {t.name for t in RECORDED}
+    # several writers: equal stamps in arrival order
+    shared = {t.name for t in RECORDED if t.also_published_by}
     for topic in sorted(set(live_bag) - {"/sim/diagnostics", "/diagnostics"}):
         a, b = live_bag[topic], plain_bag[topic]
         assert (sorted(a) == sorted(b)) if topic in shared else (a == b), topic

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from membrane_sil.ros_env import die_with_parent, graph_environment
-from membrane_sil.topics import TOPICS
+from membrane_sil.topics import RECORDED
 from sil.bag import topic_counts
 from sil.campaign import code_sha256
 from tests.integration.helpers import (
@@ -50,7 +50,7 @@ def test_lockstep_run_keeps_every_step(tmp_path: Path, ros_domain: int) -> None:
 
     bag = Path(s["bag"])
     counts = topic_counts(bag)
-    assert set(counts) == {t.name for t in TOPICS}
+    assert set(counts) == {t.name for t in RECORDED}
     truth = [m for _, m in messages(bag, "/truth/state")]
     assert [m.step for m in truth] == list(range(801))
     commands = [m for _, m in messages(bag, "/acs/actuator_cmd")]

@@ -156,7 +156,7 @@ def test_the_bag_decodes_with_the_mcap_library(maneuver: Path) -> None:
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
 
-    from membrane_sil.topics import TOPICS
+    from membrane_sil.topics import RECORDED
 
     bag = maneuver / "bag"
     decoded: dict[str, list[tuple[int, object]]] = {}
@@ -171,7 +171,7 @@ def test_the_bag_decodes_with_the_mcap_library(maneuver: Path) -> None:
         }
         for _, channel, message, msg in reader.iter_decoded_messages():
             decoded.setdefault(channel.topic, []).append((message.log_time, msg))
-    assert set(decoded) == {t.name for t in TOPICS} == set(topic_counts(bag))  # every topic has messages
+    assert set(decoded) == {t.name for t in RECORDED} == set(topic_counts(bag))  # every topic has messages
     assert {t for t, d in durability.items() if d == "transient_local"} == {
         "/truth/membrane_reference",
         "/acs/mode_ack",

@@ -50,7 +50,11 @@ def test_truth_carries_the_membrane_once_per_second_and_is_otherwise_unchanged(r
             assert ta == tb
     # the camera saw the same membrane, so the flight software did the same
     cam = [
-        [tuple(m.edge_displacement_body.tolist()) for _, m in messages(r, "/sensors/membrane_camera")]
+        [
+            tuple(m.edge_displacement_body.tolist())
+            for _, frame in messages(r, "/sensors/frame")
+            for m in frame.membrane_camera
+        ]
         for r in runs.values()
     ]
     assert cam[0] == cam[1] and len(cam[0]) == 80

@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from rosbags.interfaces import Nodetype
 
-from membrane_sil.topics import TOPICS
+from membrane_sil.topics import RECORDED
 from sil.bag import (
     STAMP_OFFSET,
     BagError,
@@ -49,7 +49,7 @@ def truth(ts, step: int, particles: int = 2):
 
 def test_every_topic_type_is_known_and_stamped_first() -> None:
     ts = make_typestore()
-    for topic in TOPICS:
+    for topic in RECORDED:
         fields = ts.get_msgdef(topic.msgtype).fields
         first_type = fields[0][1]
         if topic.msgtype in STAMP_OFFSET:  # a sequence of stamped items: the first item's stamp
@@ -118,8 +118,8 @@ def test_offered_qos_profiles_are_recorded_as_rosbag2_does(tmp_path) -> None:
     in_mcap = {c.topic: yaml.safe_load(c.metadata["offered_qos_profiles"]) for c in summary.channels.values()}
     with Reader(path) as reader:
         in_rosbags = {c.topic: c.ext.offered_qos_profiles for c in reader.connections}
-    assert set(in_meta) == set(in_mcap) == set(in_rosbags) == {t.name for t in TOPICS}
-    for topic in TOPICS:
+    assert set(in_meta) == set(in_mcap) == set(in_rosbags) == {t.name for t in RECORDED}
+    for topic in RECORDED:
         p = qos_for(topic)
         (q,) = in_meta[topic.name]["offered_qos_profiles"]
         assert in_mcap[topic.name] == [q]

@@ -88,6 +88,8 @@ def write_bag(path: Path, compress: bool = True) -> None:
             estimator_valid=bool(k % 5),
             pointing_error_estimated_deg=float(rng.normal()),
             target_spin_axis_eci=_v3(T, rng),
+            mtq_dipole_commanded=_v3(T, rng),
+            loop_currents_commanded=rng.normal(size=k % 5),
             saturation_time_s=0.1 * k,
             fdir_events=fdir,
             last_fdir_event=f"FDIR: event {fdir} é" if fdir else "",
@@ -221,8 +223,12 @@ def test_a_corrupt_compressed_chunk_is_a_bag_error(tmp_path: Path) -> None:
     assert summary is not None
     chunk = summary.chunk_indexes[1]
     data = bytearray(mcap.read_bytes())
-    middle = chunk.chunk_start_offset + chunk.chunk_length // 2
-    data[middle : middle + 64] = bytes(64)  # inside the compressed records
+    assert chunk.compression == "zstd"
+    # the zstd frame's magic number, at the start of the compressed records (a corrupt byte inside
+    # them may not be detected: random floats are stored as raw, unchecked literal blocks)
+    frame = data.index(b"\x28\xb5\x2f\xfd", chunk.chunk_start_offset)
+    assert frame < chunk.chunk_start_offset + chunk.chunk_length
+    data[frame : frame + 4] = bytes(4)
     mcap.write_bytes(bytes(data))
     with pytest.raises(BagError, match="chunk at offset"):
         read_columns(path, ["/truth/state"])

@@ -100,12 +100,11 @@ def test_a_reported_exclusion_is_not_a_lost_star_tracker() -> None:
 
 
 def test_star_tracker_status_from_the_message() -> None:
-    from membrane_sil_interfaces.msg import StarTrackerAttitude
+    from membrane_sil_interfaces.msg import SensorFrame, StarTrackerAttitude
 
-    from acs_node.flight_software import SensorFrame
-    from acs_node.inputs import _append
+    from acs_node.inputs import sensor_frame
 
-    frame = SensorFrame(time_ns=0, step=0)
+    msg = SensorFrame()
     for status in (
         StarTrackerAttitude.STATUS_SUN_EXCLUSION,
         StarTrackerAttitude.STATUS_NO_OUTPUT,
@@ -113,7 +112,8 @@ def test_star_tracker_status_from_the_message() -> None:
     ):
         m = StarTrackerAttitude(valid=False, status=status)
         m.header.stamp.nanosec = status
-        _append(frame, "/sensors/star_tracker", m)
+        msg.star_tracker.append(m)
+    frame = sensor_frame(msg)
     assert frame.star_tracker_explained == [
         StarTrackerAttitude.STATUS_SUN_EXCLUSION,
         StarTrackerAttitude.STATUS_ACQUIRING,

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from membrane_sil.topics import TOPICS
+from membrane_sil.topics import RECORDED
 from sil.bag import make_typestore
 from sil.cli import main
 from sil.live_view import LiveView, LiveViewError, check_port_free, parse_port
@@ -111,9 +111,9 @@ def test_every_topic_is_a_cdr_channel_with_its_ros2msg_schema_and_bytes_pass_unc
     live = LiveView(port, typestore, name="test")
     try:
         with FoxgloveClient.connect(live.url) as client:
-            assert client.wait_for(lambda: len(client.channels) == len(TOPICS), 10), client.channels
+            assert client.wait_for(lambda: len(client.channels) == len(RECORDED), 10), client.channels
             assert client.server_info["name"] == "test" and "time" in client.server_info["capabilities"]
-            for t in TOPICS:
+            for t in RECORDED:
                 ch = client.channels[t.name]
                 assert (ch["encoding"], ch["schemaEncoding"], ch["schemaName"]) == (
                     "cdr",

@@ -14,7 +14,7 @@ import pytest
 
 from acs_node.estimation.estimator import AttitudeEstimator
 from acs_node.flight_software import FlightSoftware, SensorFrame
-from acs_node.inputs import _append
+from acs_node.inputs import sensor_frame
 from membrane_sil import params as P
 from membrane_sil import topics
 from membrane_sil.sensor_channels import BY_SENSOR, BY_TOPIC, CHANNELS, ESTIMATOR_CHANNELS, SensorChannel
@@ -68,8 +68,32 @@ def test_every_row_is_a_sensor_topic_of_topics_py_with_its_msgtype() -> None:
     for c in CHANNELS:
         topic = topics.BY_NAME[c.topic]
         assert c.msgtype == topic.msgtype, c.sensor
-        assert topic.publisher == topics.SENSORS and topics.ACS in topic.subscribers
+        assert topic.publisher == topics.SENSORS and topic.on_demand and not topic.subscribers
     assert sorted(BY_TOPIC) == sorted(topics.SENSOR_TOPICS)
+
+
+def test_every_row_is_a_list_of_its_msgtype_in_the_sensor_frame() -> None:
+    from membrane_sil_interfaces.msg import SensorFrame as SensorFrameMsg
+
+    fields = SensorFrameMsg.get_fields_and_field_types()
+    rows = {c.sensor: c.msgtype.replace("/msg/", "/") for c in CHANNELS}
+    assert {k: v for k, v in fields.items() if k not in ("header", "step")} == {
+        sensor: f"sequence<{msgtype}>" for sensor, msgtype in rows.items()
+    }
+    frame_topic = topics.BY_NAME[topics.SENSOR_FRAME_TOPIC]
+    assert frame_topic.publisher == topics.SENSORS
+    assert set(frame_topic.subscribers) == {topics.ACS, topics.RECORDER}
+
+
+def frame_message(items: list[tuple[SensorChannel, Any]], time_ns: int = 0, step: int = 0) -> Any:
+    """A /sensors/frame message holding `items` (channel, element message), as sensors_node sends it."""
+    from membrane_sil_interfaces.msg import SensorFrame as SensorFrameMsg
+
+    msg = SensorFrameMsg(step=step)
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(time_ns, 1_000_000_000)
+    for c, element in items:
+        getattr(msg, c.sensor).append(element)
+    return msg
 
 
 def _explained(v: dict[str, Any]) -> bool:
@@ -98,8 +122,8 @@ def test_round_trip_sample_message_input_preserves_the_values(measurements: list
     assert sorted(EXPECTED) == sorted(BY_SENSOR)
     for m in measurements:
         c = BY_SENSOR[m.sensor]
-        frame = SensorFrame(time_ns=m.time_ns, step=0)
-        _append(frame, c.topic, message(c, m.time_ns, m.value))
+        frame = sensor_frame(frame_message([(c, message(c, m.time_ns, m.value))], m.time_ns))
+        assert (frame.time_ns, frame.step) == (m.time_ns, 0)
         [(t, *got)] = frame.samples[c.sensor]
         want = EXPECTED[c.sensor](m.value)
         assert t == m.time_ns

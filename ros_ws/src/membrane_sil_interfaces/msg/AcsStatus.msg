@@ -22,6 +22,11 @@ float64 pointing_error_estimated_deg
 # Target spin-axis direction, unit vector, eci (zero when the mode has no target).
 geometry_msgs/Vector3 target_spin_axis_eci
 
+# This step's actuator command, as sent on /acs/actuator_cmd (housekeeping for the ground segment):
+# MTQ dipole, A m^2, body axes; current of each membrane loop, A.
+geometry_msgs/Vector3 mtq_dipole_commanded
+float64[] loop_currents_commanded
+
 # Cumulative sim time with at least one actuator at its limit, s.
 float64 saturation_time_s
 
