@@ -110,7 +110,7 @@ class AcsNode:
         )
         _vec(e.angular_velocity, out.rate_body)
         _vec(e.gyro_bias, out.gyro_bias)
-        e.covariance = [float(c) for c in np.asarray(out.covariance, dtype=float).ravel()]
+        e.covariance = np.array(out.covariance, dtype=np.float64).ravel()  # float64[36]: taken as is
         e.valid = out.estimator_valid
         e.nis = float(out.nis)
         self.endpoints.pubs["/acs/attitude_estimate"].publish(e)

@@ -65,12 +65,25 @@ def node_cores(
     return {chain_core} if on_chain else off_chain_cores(chain_core, all_cores)
 
 
+PIPELINED_BATCH_NODES = ("sensors_node", "acs_node", "ground_node")
+
+
 def chain_policy_batch(node: str, chain_core: int | None, pipelined: bool = False) -> bool:
     """Whether `node` runs under SCHED_BATCH: the chain's processes when they share a core (serial:
-    all three on the reserved core; pipelined: sensors_node and acs_node on the other)."""
+    all three on the reserved core), and in the pipelined lockstep every process on the other core
+    (sensors_node, acs_node, ground_node; the recorder's `sil` process too: `pipelined_recorder_batch`).
+    There a woken recorder or ground_node, both readers of every step, no longer preempts sensors_node
+    or acs_node before the step's command is out: 27.7, 26.9, 21.0x against 23.9, 22.1, 18.8x
+    (`sil bench graph --duration 600 --set lockstep.actuation_delay_steps=1`, alternated)."""
     if chain_core is None:
         return False
-    return node in (("sensors_node", "acs_node") if pipelined else CHAIN_NODES)
+    return node in (PIPELINED_BATCH_NODES if pipelined else CHAIN_NODES)
+
+
+def pipelined_recorder_batch(chain_core: int | None, pipelined: bool) -> bool:
+    """Whether the `sil` process (the recorder's threads) runs under SCHED_BATCH, as
+    `chain_policy_batch` says for the nodes beside it."""
+    return chain_core is not None and pipelined
 
 
 def off_chain_cores(chain_core: int, all_cores: set[int]) -> set[int]:

@@ -29,6 +29,7 @@ from sil.cpu_affinity import (
     child_setup,
     node_cores,
     off_chain_cores,
+    pipelined_recorder_batch,
     reserve_chain_core,
 )
 from sil.process_faults import ProcessFaultInjector, parse_process_faults
@@ -206,6 +207,8 @@ def run_scenario(
         stream.flush()
         if chain_core is not None:  # the recorder (this process's threads, created below) off the chain
             os.sched_setaffinity(0, off_chain_cores(chain_core, all_cores))
+        if pipelined_recorder_batch(chain_core, pipelined):  # inherited by the threads created below
+            os.sched_setscheduler(0, os.SCHED_BATCH, os.sched_param(0))
         from sil.bag import BagWriter, make_typestore
         from sil.recorder import Recorder
 
@@ -335,10 +338,11 @@ def run_scenario(
 
 @contextlib.contextmanager
 def _caller_process_kept(on_signal: Callable[[int, Any], None]) -> Iterator[None]:
-    """SIGINT/SIGTERM to `on_signal` for the run; the caller's handlers and CPU affinity (the run moves
-    this process off the chain's core) restored whatever ends the run, an exception included (a busy
-    live-view port: LiveViewError)."""
+    """SIGINT/SIGTERM to `on_signal` for the run; the caller's handlers, CPU affinity and scheduling
+    policy (the run moves this process off the chain's core, and under SCHED_BATCH when pipelined)
+    restored whatever ends the run, an exception included (a busy live-view port: LiveViewError)."""
     cores = os.sched_getaffinity(0)
+    policy, param = os.sched_getscheduler(0), os.sched_getparam(0)
     old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield
@@ -346,6 +350,8 @@ def _caller_process_kept(on_signal: Callable[[int, Any], None]) -> Iterator[None
         for s, h in old.items():
             signal.signal(s, h)
         os.sched_setaffinity(0, cores)
+        if os.sched_getscheduler(0) != policy:
+            os.sched_setscheduler(0, policy, param)
 
 
 def _start_live_view(port: int | None, name: str, stream: TextIO, typestore: Any) -> LiveView | None:

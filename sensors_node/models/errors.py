@@ -110,7 +110,7 @@ def saturate(x: ArrayLike, limit: float) -> FloatArray:
 def random_walk(b0: FloatArray, sigma_rts: float, dt: FloatArray, z: FloatArray) -> FloatArray:
     """Samples b_k, k = 1..n, of b_k = b_{k-1} + σ_u √Δt_k z_k starting from b0 (3,); z (n, 3)."""
     inc = (sigma_rts * np.sqrt(dt))[:, None] * z
-    return b0 + np.cumsum(inc, axis=0)
+    return b0 + (inc if len(inc) == 1 else np.cumsum(inc, axis=0))  # one sample (a node's step): its sum
 
 
 @dataclass

@@ -37,6 +37,23 @@ def test_pipelined_chain_puts_the_plant_alone_on_the_reserved_core() -> None:
     assert node_cores("acs_node", 1, cores, pipelined=True) == {0}
     assert cpu_affinity.chain_policy_batch("acs_node", 1, pipelined=True)
     assert not cpu_affinity.chain_policy_batch("sim_node", 1, pipelined=True)  # alone on its core
+    # everything on the other core is batch: the step's readers wait until the chain blocks
+    assert cpu_affinity.chain_policy_batch("ground_node", 1, pipelined=True)
+    assert cpu_affinity.pipelined_recorder_batch(1, True)
+    assert not cpu_affinity.pipelined_recorder_batch(1, False)
+    assert not cpu_affinity.pipelined_recorder_batch(None, True)
+
+
+def test_the_run_gives_the_caller_its_scheduling_policy_back() -> None:
+    import os
+
+    from sil.runner import _caller_process_kept
+
+    policy, cores = os.sched_getscheduler(0), os.sched_getaffinity(0)
+    with _caller_process_kept(lambda *_: None):
+        os.sched_setscheduler(0, os.SCHED_BATCH, os.sched_param(0))  # as a pipelined run does
+        os.sched_setaffinity(0, {min(cores)})
+    assert os.sched_getscheduler(0) == policy and os.sched_getaffinity(0) == cores
 
 
 def test_chain_nodes_run_batch_only_when_they_share_a_reserved_core() -> None:
