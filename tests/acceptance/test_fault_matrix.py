@@ -114,6 +114,16 @@ def test_every_fault_scenario_has_its_expected_row() -> None:
     assert SCENARIOS == sorted(EXPECTED)
 
 
+def _detectors(detected_by: str) -> set[str]:
+    """The monitors of a detection ("FDIR fault: estimator, gyro_stuck" -> {estimator, gyro_stuck}).
+    The expected one must be among them: another may trip in the same 0.1 s step. The stuck gyro's
+    monitor trips at 304.8 s, and on some CPUs the estimator's NIS crosses its threshold in that step
+    too (seen on a Zen 3 guest, the code before and after the sensor frame alike; the row's other
+    columns unchanged but the response text and the ground's refusal, which is not compared)."""
+    head, _, tail = detected_by.partition(": ")
+    return {m.strip() for m in tail.split(",")} if tail else {head}
+
+
 @pytest.mark.timeout(2400)
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_fault_matrix_row(name: str, tmp_path: Path, ros_domain: int) -> None:
@@ -126,7 +136,10 @@ def test_fault_matrix_row(name: str, tmp_path: Path, ros_domain: int) -> None:
     row = tabulate(run)
     want = EXPECTED[name]
     print(row)
-    assert row.detected_by == want["by"]
+    assert (
+        _detectors(row.detected_by) >= _detectors(want["by"])
+        and row.detected_by.split(":")[0] == (want["by"].split(":")[0])
+    ), row.detected_by
     assert row.latency_s is not None and want["latency"][0] <= row.latency_s <= want["latency"][1]
     if want["mode"] is not None:
         assert row.response.startswith(want["mode"])
