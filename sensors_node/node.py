@@ -36,7 +36,6 @@ class SensorsNode:
         self.frame = SensorFrame()
         self.pools: dict[str, list[Any]] = {c.sensor: [] for c in CHANNELS}
         self.tool_pubs = {c.sensor: self.endpoints.pubs[c.topic] for c in CHANNELS}
-        self.tool_read: dict[str, bool] = dict.fromkeys(self.tool_pubs, False)  # looked at every 10 steps
 
     def _element(self, m: Measurement, index: int) -> Any:
         """The `index`-th message of the step for the measurement's unit, by its row of the channel table."""
@@ -63,10 +62,8 @@ class SensorsNode:
             setattr(frame, sensor, items)
             self.counts[sensor] += len(items)
         self.endpoints.pubs[SENSOR_FRAME_TOPIC].publish(frame)
-        if step % 10 == 0:
-            self.tool_read = {s: p.get_subscription_count() > 0 for s, p in self.tool_pubs.items()}
         for sensor, items in samples.items():  # the tool copies, while a tool reads them
-            if items and self.tool_read[sensor]:
+            if items and self.tool_pubs[sensor].get_subscription_count():
                 for msg in items:
                     self.tool_pubs[sensor].publish(msg)
         faults = tuple(self.suite.active_fault(name) for name in self.suite.models)
