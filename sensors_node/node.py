@@ -50,13 +50,13 @@ class SensorsNode:
         return msg
 
     def _on_truth(self, raw: bytes) -> None:
-        truth, step, t_ns = decode_truth(raw)
+        truth, step = decode_truth(raw)
         samples: dict[str, list[Any]] = {sensor: [] for sensor in self.pools}
         for m in self.suite.sample(truth):
             items = samples[m.sensor]
             items.append(self._element(m, len(items)))
         frame = self.frame
-        rosnode.stamp(frame.header, t_ns)
+        rosnode.stamp(frame.header, truth.time_ns)
         frame.step = step
         for sensor, items in samples.items():
             setattr(frame, sensor, items)
@@ -68,7 +68,7 @@ class SensorsNode:
                     self.tool_pubs[sensor].publish(msg)
         faults = tuple(self.suite.active_fault(name) for name in self.suite.models)
         levels = tuple(rosnode.OK if f is None else rosnode.WARN for f in faults)
-        self.diagnostics.maybe_publish(t_ns, levels, lambda: self._statuses(faults))
+        self.diagnostics.maybe_publish(truth.time_ns, levels, lambda: self._statuses(faults))
 
     def _statuses(self, faults: tuple[Any, ...]) -> list[tuple[str, int, str, dict[str, Any]]]:
         """One status per emulated unit: WARN while an injected fault acts on it (the scenario's

@@ -4,7 +4,8 @@ rclpy's conversion builds a Python object per nested field (a TruthState is 12 m
 adapter copies the numbers out again; here the numbers are read from the bytes with numpy, at offsets
 fixed by TruthState.msg and the CDR alignment rules (each primitive aligned to its size from the start
 of the payload, after the 4-byte encapsulation header; sequences as a uint32 count then the
-elements). Only little-endian plain CDR is accepted, which is what Fast DDS sends. The result equals rclpy's
+elements). Only little-endian XCDR1 (encapsulation CDR_LE) is accepted, which is what Fast DDS sends
+for these types; XCDR2 aligns 8-byte values to 4 and is refused rather than misread. The result equals rclpy's
 deserialisation copied field by field (tests/unit/test_truth_cdr.py).
 """
 
@@ -16,7 +17,7 @@ import numpy as np
 
 from sensors_node.types import TruthSample
 
-_CDR_LE = (b"\x00\x01", b"\x00\x07")  # CDR_LE, CDR2_LE (plain: no member headers for a final type)
+_CDR_LE = b"\x00\x01"
 _F64 = np.dtype("<f8")
 
 
@@ -28,9 +29,9 @@ def _align(offset: int, size: int) -> int:
     return (offset + size - 1) // size * size
 
 
-def decode_truth(raw: bytes) -> tuple[TruthSample, int, int]:
-    """(the sample, its step index, its stamp in ns) of one serialized TruthState."""
-    if raw[:2] not in _CDR_LE:
+def decode_truth(raw: bytes) -> tuple[TruthSample, int]:
+    """(the sample, its step index) of one serialized TruthState."""
+    if raw[:2] != _CDR_LE:
         raise TruthDecodeError(f"/truth/state: unsupported CDR encapsulation {raw[:2].hex()}")
     buf = memoryview(raw)[4:]
     sec, nanosec, frame_len = struct.unpack_from("<iII", buf, 0)
@@ -51,9 +52,8 @@ def decode_truth(raw: bytes) -> tuple[TruthSample, int, int]:
     (n_loops,) = struct.unpack_from("<I", buf, o)
     o = _align(o + 4, 8) if n_loops else o + 4
     loops = np.frombuffer(buf, _F64, n_loops, o)
-    time_ns = sec * 1_000_000_000 + nanosec
     sample = TruthSample(
-        time_ns=time_ns,
+        time_ns=sec * 1_000_000_000 + nanosec,
         hub_attitude_eci=head[0:4].copy(),
         hub_angular_velocity_body=head[4:7].copy(),
         position_eci=head[7:10].copy(),
@@ -65,4 +65,4 @@ def decode_truth(raw: bytes) -> tuple[TruthSample, int, int]:
         mtq_dipole_applied=mtq.copy(),
         loop_currents_applied=loops.copy(),
     )
-    return sample, int(step), time_ns
+    return sample, int(step)

@@ -75,15 +75,16 @@ def test_decoded_truth_equals_the_rclpy_message(n_membrane: int, n_loops: int, f
     from rclpy.serialization import serialize_message
 
     msg = _truth(n_membrane, n_loops, frame_id)
-    sample, step, time_ns = decode_truth(serialize_message(msg))
+    sample, step = decode_truth(serialize_message(msg))
     want = truth_sample(msg)
-    assert (step, time_ns) == (12345, 1234_500_000_000) and sample.time_ns == want.time_ns
+    assert (step, sample.time_ns, want.time_ns) == (12345, 1234_500_000_000, 1234_500_000_000)
     for name, value in vars(want).items():
         got = getattr(sample, name)
         assert np.array_equal(np.asarray(got), np.asarray(value)), name
         assert np.asarray(got).shape == np.asarray(value).shape, name
 
 
-def test_a_big_endian_or_unknown_encapsulation_is_refused() -> None:
-    with pytest.raises(TruthDecodeError, match="unsupported CDR encapsulation 0000"):
-        decode_truth(b"\x00\x00\x00\x00" + bytes(400))
+@pytest.mark.parametrize("encapsulation", ["0000", "0007"])  # big-endian CDR; XCDR2 little-endian
+def test_an_encapsulation_other_than_cdr_le_is_refused(encapsulation: str) -> None:
+    with pytest.raises(TruthDecodeError, match=f"unsupported CDR encapsulation {encapsulation}"):
+        decode_truth(bytes.fromhex(encapsulation) + bytes(402))
