@@ -2,7 +2,7 @@
 
 Nodes create their endpoints from this table; the start-up handshake uses it to know how
 many subscribers each publisher must have matched before the first lockstep step, and the
-recorder records every topic it lists the recorder as a reader of (`RECORDED`).
+recorder records every topic it lists the recorder as a reader of, and those it derives (`RECORDED`).
 """
 
 from __future__ import annotations
@@ -25,20 +25,30 @@ class Topic:
     late_joiner_depth: int = 0  # > 0: transient local, the last N samples reach a reader that joins later
     also_published_by: tuple[str, ...] = ()  # further publishers of a shared topic (/tf, /diagnostics)
     on_demand: bool = False  # published only while some reader is matched (a tool's topic)
+    # the recorder writes this topic into the bag from another topic's header stamps instead of taking
+    # it (/clock from /truth/state: the same bytes, one publish and one take fewer per step)
+    recorded_from: str = ""
 
     @property
     def publishers(self) -> tuple[str, ...]:
         return (self.publisher, *self.also_published_by)
 
 
-# /clock reader of the graph: the recorder (and any tool a user attaches). No node takes /clock: a
-# subscription costs a callback per step. sensors_node and acs_node stamp everything from the step's
-# truth/sensor stamps; ground_node knows on-board time from the telemetry it receives (/acs/status),
-# as a ground segment does (docs/architecture.md, "Speed").
-_CLOCK_READERS = (RECORDER,)
-
 TOPICS: tuple[Topic, ...] = (
-    Topic("/clock", "rosgraph_msgs/msg/Clock", SIM, _CLOCK_READERS),
+    # The graph's clock, for tools (use_sim_time): no node takes it, a subscription costs a callback per
+    # step. sensors_node and acs_node stamp everything from the step's truth/sensor stamps; ground_node
+    # knows on-board time from the telemetry it receives (/acs/status), as a ground segment does.
+    # sim_node publishes it only while a reader is matched; the bag's /clock is the truth's stamps
+    # (docs/architecture.md, "Speed").
+    Topic(
+        "/clock",
+        "rosgraph_msgs/msg/Clock",
+        SIM,
+        (),
+        lockstep=False,
+        on_demand=True,
+        recorded_from="/truth/state",
+    ),
     Topic("/truth/state", "membrane_sil_interfaces/msg/TruthState", SIM, (SENSORS, RECORDER)),
     Topic(
         "/truth/membrane_reference",
@@ -93,8 +103,8 @@ TOPICS: tuple[Topic, ...] = (
 )
 
 BY_NAME: dict[str, Topic] = {t.name: t for t in TOPICS}
-# what the recorder subscribes to and the bag holds: every topic but the on-demand tool copies
-RECORDED: tuple[Topic, ...] = tuple(t for t in TOPICS if RECORDER in t.subscribers)
+# what the bag holds: every topic the recorder takes, and those it writes from another's stamps
+RECORDED: tuple[Topic, ...] = tuple(t for t in TOPICS if RECORDER in t.subscribers or t.recorded_from)
 
 READY_TOPIC = "/sil/ready"
 SEND_COMMAND_SERVICE = "/ground/send_command"  # membrane_sil_interfaces/srv/SendModeCommand

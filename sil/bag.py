@@ -51,6 +51,13 @@ def header_stamp_ns(raw: bytes | memoryview, offset: int = 0) -> int:
     return sec * 1_000_000_000 + nsec
 
 
+def clock_cdr(t_ns: int) -> bytes:
+    """A rosgraph_msgs/Clock of time `t_ns` serialized as rclpy does (CDR little endian): the bag's
+    /clock, written from the truth's stamps (topics.Topic.recorded_from)."""
+    sec, nsec = divmod(t_ns, 1_000_000_000)
+    return b"\x00\x01\x00\x00" + struct.pack("<iI", sec, nsec)
+
+
 def offered_qos(topic: Topic) -> Any:
     """The QoS profile the graph's publisher of `topic` offers (`rosnode.qos_for`), as rosbags' Qos:
     what rosbag2 records per publisher, so that bag players and viewers see latched topics as

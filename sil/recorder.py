@@ -14,7 +14,7 @@ from typing import Any, Protocol
 
 from membrane_sil import rosnode
 from membrane_sil.topics import RECORDED, RECORDER
-from sil.bag import BagWriter
+from sil.bag import BagWriter, clock_cdr, header_stamp_ns
 
 
 class LiveSink(Protocol):
@@ -58,7 +58,14 @@ class Recorder:
         self._truth_seen = 0
         self.first_state_monotonic: float | None = None  # wall clock (time.monotonic) of the first state
         self.error: str = ""
+        # /clock is written from the truth's stamps (topics.Topic.recorded_from), not taken
+        self._derived = {
+            source: [t.name for t in RECORDED if t.recorded_from == source]
+            for source in {t.recorded_from for t in RECORDED if t.recorded_from}
+        }
         for topic in RECORDED:
+            if topic.recorded_from:
+                continue
             self.node.create_subscription(
                 rosnode.msg_class(topic.msgtype),
                 topic.name,
@@ -86,30 +93,33 @@ class Recorder:
 
     def _on_raw(self, name: str, raw: bytes) -> None:
         with self.lock:
-            self.received[name] += 1
-            if name == "/truth/state":
-                if not self._truth_seen:
-                    self.first_state_monotonic = time.monotonic()
-                self._truth_seen += 1
-                if (self._truth_seen - 1) % self.truth_decimation:
-                    return
-            if self.writer is not None and not self.writer.closed:
-                self.writer.write_raw(name, raw)
-            if self.live is not None:
-                self.live.forward(name, raw)
-            if name == "/clock":
-                from sil.bag import header_stamp_ns
+            self._store(name, raw)
+            for derived in self._derived.get(name, ()):  # after the source, as published before
+                self._store(derived, clock_cdr(header_stamp_ns(raw)))
 
-                self.clock_ns = header_stamp_ns(raw)
-            elif name == "/acs/status":
-                self._status_raw = raw
-            elif name == "/sim/diagnostics":
-                msg = self._deserialize(raw, self._diag_cls)
-                for st in msg.status:
-                    if st.name == "sim_node":
-                        self.sim_diagnostics = {kv.key: kv.value for kv in st.values}
-                if self.sim_diagnostics.get("final") == "true":
-                    self.sim_final.set()
+    def _store(self, name: str, raw: bytes) -> None:
+        self.received[name] += 1
+        if name == "/truth/state":
+            if not self._truth_seen:
+                self.first_state_monotonic = time.monotonic()
+            self._truth_seen += 1
+            if (self._truth_seen - 1) % self.truth_decimation:
+                return
+        if self.writer is not None and not self.writer.closed:
+            self.writer.write_raw(name, raw)
+        if self.live is not None:
+            self.live.forward(name, raw)
+        if name == "/clock":
+            self.clock_ns = header_stamp_ns(raw)
+        elif name == "/acs/status":
+            self._status_raw = raw
+        elif name == "/sim/diagnostics":
+            msg = self._deserialize(raw, self._diag_cls)
+            for st in msg.status:
+                if st.name == "sim_node":
+                    self.sim_diagnostics = {kv.key: kv.value for kv in st.values}
+            if self.sim_diagnostics.get("final") == "true":
+                self.sim_final.set()
 
     @property
     def status(self) -> Any:

@@ -1,7 +1,7 @@
 """sim_node: thin rclpy adapter around the plant and the lockstep stepper.
 
-It is the graph's only clock. Per control step k it publishes /clock = t_k and
-/truth/state(k), waits (lockstep mode) for /acs/actuator_cmd stamped k - d, and integrates to
+It is the graph's only clock. Per control step k it publishes /truth/state(k) (stamped t_k; /clock = t_k
+too while a tool reads it), waits (lockstep mode) for /acs/actuator_cmd stamped k - d, and integrates to
 k+1 (d = `lockstep.actuation_delay_steps`: 0, the serial chain; 1, pipelined: the plant integrates
 [t_k, t_k+1] with the command of step k-1 while sensors and ACS work on step k; the first d steps
 hold zero actuation). A command that does not arrive within `lockstep.timeout_s` is a counted, logged miss
@@ -91,6 +91,7 @@ class SimNode:
 
         node.create_subscription(NodeReady, rosnode.READY_TOPIC, self._on_ready, rosnode.READY_QOS)
         self._clock_msg = Clock()
+        self._clock_pub = self.endpoints.pubs["/clock"]
         self._truth_msg = TruthState()
         from geometry_msgs.msg import PoseStamped, TransformStamped
         from sensor_msgs.msg import PointCloud2
@@ -203,10 +204,11 @@ class SimNode:
             self.endpoints.pubs["/tf"].publish(self._tf_msg)
             viz.fill_direction_pose(self._sun_pose, t_ns, viz.ECI, sun_eci)
             self.endpoints.pubs["/truth/sun_pose"].publish(self._sun_pose)
-        # /clock after the truth, which starts the step's chain. No node takes its step time from /clock
-        # (every message is stamped from the step index); its readers are ground_node and the recorder.
-        self._clock_msg.clock.sec, self._clock_msg.clock.nanosec = simtime.split_ns(t_ns)
-        self.endpoints.pubs["/clock"].publish(self._clock_msg)
+        # /clock after the truth, which starts the step's chain, and only for tools (use_sim_time): no
+        # node takes it and the recorder writes the bag's /clock from the truth's stamps (topics.py)
+        if self._clock_pub.get_subscription_count():
+            self._clock_msg.clock.sec, self._clock_msg.clock.nanosec = simtime.split_ns(t_ns)
+            self._clock_pub.publish(self._clock_msg)
 
     def publish_reference(self) -> None:
         from membrane_sil_interfaces.msg import MembraneReference

@@ -8,6 +8,7 @@ from sil.bag import (
     BagError,
     BagWriter,
     bag_folder,
+    clock_cdr,
     custom_data,
     header_stamp_ns,
     make_typestore,
@@ -97,6 +98,21 @@ def test_write_read_roundtrip(tmp_path) -> None:
 def test_short_message_has_no_stamp() -> None:
     with pytest.raises(ValueError, match="too short"):
         header_stamp_ns(b"\x00\x01\x00\x00")
+
+
+@pytest.mark.parametrize("t_ns", [0, 100_000_000, 3_300_000_000_000, 2**31 * 1_000_000_000 - 1])
+def test_the_bags_clock_is_what_rclpy_serializes(t_ns: int) -> None:
+    """The recorder writes /clock from the truth's stamps (topics.Topic.recorded_from): the same bytes
+    as the Clock sim_node publishes to tools."""
+    from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
+
+    from membrane_sil import simtime
+
+    msg = Clock()
+    msg.clock.sec, msg.clock.nanosec = simtime.split_ns(t_ns)
+    assert clock_cdr(t_ns) == serialize_message(msg)
+    assert header_stamp_ns(clock_cdr(t_ns)) == t_ns
 
 
 def test_offered_qos_profiles_are_recorded_as_rosbag2_does(tmp_path) -> None:
