@@ -14,7 +14,8 @@ import numpy as np
 
 from acs_node.fdir import WARNINGS
 from acs_node.flight_software import ControlOutput, FlightSoftware
-from acs_node.inputs import mode_request, sensor_frame
+from acs_node.frame_cdr import decode_frame
+from acs_node.inputs import mode_request
 from membrane_sil import rosnode, simtime
 from membrane_sil import viz_msgs as viz
 from membrane_sil.commands import MODE_NAMES
@@ -51,7 +52,7 @@ class AcsNode:
         period_ns = simtime.period_ns(float(cfg["period_s"]))
         self.viz_every = simtime.every_steps(float(cfg.get("viz_period_s", 0.0)), period_ns)
         self.diagnostics = rosnode.DiagnosticsPublisher(self.endpoints.pubs["/diagnostics"])
-        rosnode.subscribe(node, SENSOR_FRAME_TOPIC, self._on_frame)
+        rosnode.subscribe(node, SENSOR_FRAME_TOPIC, self._on_frame, raw=True)  # read by frame_cdr
         rosnode.subscribe(node, "/ground/mode_cmd", self._on_mode_cmd)
         self.ready_pub = rosnode.ready_publisher(node)
         self.last_step_ns = 0
@@ -68,8 +69,8 @@ class AcsNode:
         )
 
     # -- inputs ---------------------------------------------------------------------------
-    def _on_frame(self, msg: Any) -> None:
-        out = self.fs.step(sensor_frame(msg))
+    def _on_frame(self, raw: bytes) -> None:
+        out = self.fs.step(decode_frame(raw))
         self.last_step_ns = out.time_ns
         self.last_step = out.step
         self._publish(out)
