@@ -16,19 +16,16 @@ from acs_node.fdir import WARNINGS
 from acs_node.flight_software import ControlOutput, FlightSoftware
 from acs_node.frame_cdr import decode_frame
 from acs_node.inputs import mode_request
-from membrane_sil import rosnode, simtime
+from membrane_sil import cdr, rosnode, simtime
 from membrane_sil import viz_msgs as viz
 from membrane_sil.commands import MODE_NAMES
+from membrane_sil.msg_layouts import ACS_STATUS, ACTUATOR_COMMAND, ATTITUDE_ESTIMATE
 from membrane_sil.topics import ACS, GRAPH_NODES, SENSOR_FRAME_TOPIC
-
-
-def _vec(v: Any, a: Any) -> None:
-    v.x, v.y, v.z = float(a[0]), float(a[1]), float(a[2])
 
 
 class AcsNode:
     def __init__(self, node: Any, cfg: dict[str, Any], stop: rosnode.StopFlag) -> None:
-        from membrane_sil_interfaces.msg import AcsStatus, ActuatorCommand, AttitudeEstimate, ModeAck
+        from membrane_sil_interfaces.msg import ModeAck
 
         self.node, self.stop = node, stop
         self.log = node.get_logger()
@@ -61,12 +58,7 @@ class AcsNode:
         from tf2_msgs.msg import TFMessage
 
         self._tf, self._target_pose = TFMessage(transforms=[TransformStamped()]), PoseStamped()
-        self._cmd, self._status, self._est, self._ack_cls = (
-            ActuatorCommand(),
-            AcsStatus(),
-            AttitudeEstimate(),
-            ModeAck,
-        )
+        self._ack_cls = ModeAck
 
     # -- inputs ---------------------------------------------------------------------------
     def _on_frame(self, raw: bytes) -> None:
@@ -79,42 +71,47 @@ class AcsNode:
         self._publish_acks(self.fs.command(mode_request(msg), self.last_step_ns))
 
     def _publish(self, out: ControlOutput) -> None:
-        c = self._cmd
-        rosnode.stamp(c.header, out.time_ns)
-        c.header.frame_id = "body"
-        c.step = out.step
-        _vec(c.mtq_dipole, out.mtq_dipole)
+        # written as CDR bytes (membrane_sil/cdr.py, layouts in msg_layouts.py): rclpy's message objects
+        # and their conversion cost more than the bytes; rclpy deserialises them to the same messages
+        # (tests/unit/test_cdr_write.py)
+        t = out.time_ns
         currents = [float(x) for x in out.loop_currents]
-        c.loop_currents = currents
-        c.mode = out.mode
-        self.endpoints.pubs["/acs/actuator_cmd"].publish(c)
-        s = self._status
-        rosnode.stamp(s.header, out.time_ns)
-        s.step, s.mode, s.mode_reason, s.mode_changes = out.step, out.mode, out.mode_reason, out.mode_changes
-        s.estimator_valid = out.estimator_valid
-        s.pointing_error_estimated_deg = float(out.pointing_error_deg)
-        _vec(s.target_spin_axis_eci, out.target_spin_axis_eci)
-        _vec(s.mtq_dipole_commanded, out.mtq_dipole)
-        s.loop_currents_commanded = currents
-        s.saturation_time_s = float(out.saturation_time_s)
-        s.fdir_events, s.last_fdir_event = out.fdir_events, out.last_fdir_event
-        s.rejected_commands = out.rejected_commands
-        s.estimator_reacquisitions, s.last_estimator_event = out.estimator_reacquisitions, out.estimator_event
-        s.fdir_warnings, s.last_fdir_warning = out.fdir_warnings, out.last_fdir_warning
-        s.active_faults = ",".join(out.active_faults)
-        self.endpoints.pubs["/acs/status"].publish(s)
-        e = self._est
-        rosnode.stamp(e.header, out.time_ns)
-        e.header.frame_id = "eci"
-        e.orientation.x, e.orientation.y, e.orientation.z, e.orientation.w = (
-            float(v) for v in out.attitude_eci
+        pubs = self.endpoints.pubs
+        pubs["/acs/actuator_cmd"].publish(
+            cdr.encode(ACTUATOR_COMMAND, ((t, "body"), out.step, out.mtq_dipole, currents, out.mode))
         )
-        _vec(e.angular_velocity, out.rate_body)
-        _vec(e.gyro_bias, out.gyro_bias)
-        e.covariance = np.array(out.covariance, dtype=np.float64).ravel()  # float64[36]: taken as is
-        e.valid = out.estimator_valid
-        e.nis = float(out.nis)
-        self.endpoints.pubs["/acs/attitude_estimate"].publish(e)
+        status = (
+            (t, ""),
+            out.step,
+            out.mode,
+            out.mode_reason,
+            out.mode_changes,
+            out.estimator_valid,
+            out.pointing_error_deg,
+            out.target_spin_axis_eci,
+            out.mtq_dipole,
+            currents,
+            out.saturation_time_s,
+            out.fdir_events,
+            out.last_fdir_event,
+            out.rejected_commands,
+            out.estimator_reacquisitions,
+            out.estimator_event,
+            out.fdir_warnings,
+            out.last_fdir_warning,
+            ",".join(out.active_faults),
+        )
+        pubs["/acs/status"].publish(cdr.encode(ACS_STATUS, status))
+        estimate = (
+            (t, "eci"),
+            out.attitude_eci,
+            out.rate_body,
+            out.gyro_bias,
+            np.asarray(out.covariance, dtype=np.float64).ravel(),  # float64[36]
+            out.estimator_valid,
+            out.nis,
+        )
+        pubs["/acs/attitude_estimate"].publish(cdr.encode(ATTITUDE_ESTIMATE, estimate))
         self._publish_acks(out.acks)
         if out.step % self.viz_every == 0:
             tf = self._tf.transforms[0]

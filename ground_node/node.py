@@ -7,6 +7,7 @@ import json
 import time
 from typing import Any
 
+from ground_node.status_cdr import decode_status
 from ground_node.timeline import parse_timeline, uplink_times
 from membrane_sil import rosnode
 from membrane_sil.commands import MODE_NAMES, ModeRequest, request_from_message, validate
@@ -41,7 +42,8 @@ class GroundNode:
         self.diagnostics = rosnode.DiagnosticsPublisher(self.endpoints.pubs["/diagnostics"])
         self.acks: dict[int, list[Any]] = {}
         rosnode.subscribe(node, "/acs/mode_ack", self._on_ack)
-        rosnode.subscribe(node, "/acs/status", self._on_status, rosnode.TELEMETRY_QOS)
+        # read from its CDR bytes (status_cdr.py): rclpy's message objects cost more than the ground's work
+        rosnode.subscribe(node, "/acs/status", self._on_raw_status, rosnode.TELEMETRY_QOS, raw=True)
         self.onboard_time_ns = 0  # sim time of the newest /acs/status: ground's knowledge of on-board time
         self.telemetry_period_s = float(cfg.get("telemetry_period_s", 10.0))
         self.next_telemetry_s = 0.0
@@ -98,6 +100,9 @@ class GroundNode:
             reason=msg.reason,
             executed=msg.executed,
         )
+
+    def _on_raw_status(self, raw: bytes) -> None:
+        self._on_status(decode_status(raw))
 
     def _on_status(self, msg: Any) -> None:
         self.onboard_time_ns = max(self.onboard_time_ns, rosnode.stamp_ns(msg.header))

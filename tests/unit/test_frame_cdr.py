@@ -10,9 +10,11 @@ from typing import Any
 import numpy as np
 import pytest
 
-from acs_node.frame_cdr import LAYOUTS, FrameDecodeError, decode_frame
+from acs_node.frame_cdr import decode_frame
 from acs_node.inputs import sensor_frame
 from membrane_sil import rosnode
+from membrane_sil.cdr import CdrError
+from membrane_sil.msg_layouts import UNITS as LAYOUTS
 from membrane_sil.sensor_channels import CHANNELS
 
 
@@ -111,7 +113,7 @@ def test_refused_and_truncated_bytes_get_a_named_error() -> None:
 
     raw = serialize_message(_frame(3))
     for encapsulation in (b"\x00\x00", b"\x00\x07"):
-        with pytest.raises(FrameDecodeError, match="unsupported CDR encapsulation"):
+        with pytest.raises(CdrError, match="unsupported CDR encapsulation"):
             decode_frame(encapsulation + raw[2:])
-    with pytest.raises(FrameDecodeError, match="truncated or malformed"):
+    with pytest.raises(CdrError, match="truncated or malformed"):
         decode_frame(raw[: len(raw) // 2])
