@@ -179,12 +179,16 @@ MALFORMED = (struct.error, ValueError, IndexError, UnicodeDecodeError)
 # -- writing -------------------------------------------------------------------------------------
 # The same layouts, written from values given in layout order: "header" (t_ns, frame_id), "xyz" and
 # "xyzw" sequences of floats, "f64", "u8" (int or bool), "u32", "u64", "str", "f64[]" and "f64xN" (a
-# float64[N], N given in the kind) sequences of floats. Padding bytes are zeros, as rclpy writes them:
-# the bytes equal rclpy's serialisation of the same message (tests/unit/test_cdr_write.py).
+# float64[N], N given in the kind) sequences of floats, "u32[]" a sequence of ints. Padding bytes are
+# zeros (rclpy leaves them as they were in memory), so equal messages give equal bytes; rclpy
+# deserialises what is written to the same message (tests/unit/test_cdr_write.py).
 _ZEROS = bytes(8)
 
 
-class _Writer:
+class Writer:
+    """One serialized message being written (CDR_LE): `message` for nested layouts, `count` before a
+    sequence of messages, `data` at the end."""
+
     __slots__ = ("buf",)
 
     def __init__(self) -> None:
@@ -205,7 +209,10 @@ class _Writer:
 
     def floats(self, values: Any) -> None:
         self.pad(8)
-        self.buf += struct.pack(f"<{len(values)}d", *values)
+        if isinstance(values, np.ndarray) and values.size > 8:  # a membrane's positions: at once
+            self.buf += np.ascontiguousarray(values, dtype="<f8").tobytes()
+        else:
+            self.buf += struct.pack(f"<{len(values)}d", *values)
 
     def scalar(self, fmt: struct.Struct, value: Any) -> None:
         self.pad(fmt.size)
@@ -218,32 +225,81 @@ class _Writer:
         self.buf += text + b"\x00"
 
     def sequence(self, values: Any) -> None:
-        self.pad(4)
-        self.buf += _U32.pack(len(values))
+        self.count(len(values))
         if len(values):
             self.floats(values)
+
+    def count(self, n: int) -> None:
+        self.pad(4)
+        self.buf += _U32.pack(n)
+
+    def message(self, layout: Layout, values: tuple[Any, ...]) -> None:
+        for (name, kind), value in zip(layout, values, strict=True):
+            if kind == "header":
+                self.header(value)
+            elif kind in ("xyz", "xyzw") or kind.startswith("f64x"):
+                self.floats(value)
+            elif kind == "f64":
+                self.scalar(_F64, value)
+            elif kind == "u8":
+                self.buf.append(int(value))
+            elif kind == "u32":
+                self.scalar(_U32, value)
+            elif kind == "u64":
+                self.scalar(_U64, value)
+            elif kind == "str":
+                self.string(value)
+            elif kind == "f64[]":
+                self.sequence(value)
+            elif kind == "u32[]":
+                self.count(len(value))
+                self.buf += struct.pack(f"<{len(value)}I", *value)
+            else:
+                raise ValueError(f"{name}: cannot write a field of kind {kind!r}")
+
+    def data(self) -> bytes:
+        return bytes(self.buf)
 
 
 def encode(layout: Layout, values: tuple[Any, ...]) -> bytes:
     """The serialized message (CDR_LE) of `layout` holding `values`, one per field, in order."""
-    w = _Writer()
-    for (name, kind), value in zip(layout, values, strict=True):
+    w = Writer()
+    w.message(layout, values)
+    return w.data()
+
+
+def values_of(msg: Any, layout: Layout) -> tuple[Any, ...]:
+    """The values of `layout`'s fields on a message-like object (rclpy message or namespace), in the
+    form `Writer.message` takes."""
+    out: list[Any] = []
+    for name, kind in layout:
+        v = getattr(msg, name)
         if kind == "header":
-            w.header(value)
-        elif kind in ("xyz", "xyzw") or kind.startswith("f64x"):
-            w.floats(value)
-        elif kind == "f64":
-            w.scalar(_F64, value)
-        elif kind == "u8":
-            w.buf.append(int(value))
-        elif kind == "u32":
-            w.scalar(_U32, value)
-        elif kind == "u64":
-            w.scalar(_U64, value)
-        elif kind == "str":
-            w.string(value)
-        elif kind == "f64[]":
-            w.sequence(value)
+            out.append((stamp_ns(v), v.frame_id))
+        elif kind == "xyz":
+            out.append((v.x, v.y, v.z))
+        elif kind == "xyzw":
+            out.append((v.x, v.y, v.z, v.w))
         else:
-            raise ValueError(f"{name}: cannot write a field of kind {kind!r}")
-    return bytes(w.buf)
+            out.append(v)
+    return tuple(out)
+
+
+def namespace_of(msg: Any, layout: Layout) -> Any:
+    """A namespace with `layout`'s fields set to those of `msg` (an rclpy message: its defaults, e.g. a
+    quaternion's w = 1), to be filled like the message and written by `values_of`."""
+    ns = SimpleNamespace()
+    for name, kind in layout:
+        v = getattr(msg, name)
+        if kind == "header":
+            value: Any = SimpleNamespace(
+                stamp=SimpleNamespace(sec=v.stamp.sec, nanosec=v.stamp.nanosec), frame_id=v.frame_id
+            )
+        elif kind in ("xyz", "xyzw"):
+            value = SimpleNamespace(**{axis: getattr(v, axis) for axis in kind})
+        elif kind.startswith("f64x") or kind.endswith("[]"):
+            value = [float(c) for c in v] if kind != "u32[]" else [int(c) for c in v]
+        else:
+            value = v
+        setattr(ns, name, value)
+    return ns

@@ -96,3 +96,23 @@ ATTITUDE_ESTIMATE: Layout = (
     ("valid", "u8"),
     ("nis", "f64"),
 )
+
+TRUTH_STATE: Layout = (
+    ("header", "header"),
+    ("step", "u64"),
+    ("hub_attitude_eci", "xyzw"),
+    ("hub_angular_velocity_body", "xyz"),
+    ("position_eci", "xyz"),
+    ("velocity_eci", "xyz"),
+    ("magnetic_field_eci", "xyz"),
+    ("magnetic_field_body", "xyz"),
+    ("spin_axis_eci", "xyz"),
+    ("sun_direction_eci", "xyz"),
+    ("in_eclipse", "u8"),
+    ("particle_count", "u32"),
+    ("membrane_positions_body", "f64[]"),
+    ("mtq_dipole_applied", "xyz"),
+    ("loop_currents_applied", "f64[]"),
+    ("rejected_commands", "u32"),
+    ("energy_j", "f64"),
+)

@@ -27,7 +27,7 @@ import numpy as np
 
 from membrane_sil.star_tracker_status import StarTrackerStatus, is_explained
 
-GPS_FIX = 1  # GpsSolution.FIX
+GPS_NO_FIX, GPS_FIX = 0, 1  # GpsSolution.NO_FIX, FIX
 
 
 @dataclass(frozen=True)
@@ -99,7 +99,7 @@ def _magnetometer_from(m: Any) -> tuple[Any, ...]:
 
 # -- GPS ------------------------------------------------------------------------------------------
 def _gps_to(v: Mapping[str, Any], msg: Any) -> None:
-    msg.fix_status = msg.FIX if v["fix"] else msg.NO_FIX
+    msg.fix_status = GPS_FIX if v["fix"] else GPS_NO_FIX
     _vec(msg.position, v["position"])
     _vec(msg.velocity, v["velocity"])
     msg.position_sigma_m = float(v["position_sigma_m"])

@@ -12,9 +12,9 @@ from typing import Any
 from membrane_sil import rosnode
 from membrane_sil.sensor_channels import BY_SENSOR, CHANNELS
 from membrane_sil.topics import GRAPH_NODES, SENSOR_FRAME_TOPIC, SENSOR_TOPICS, SENSORS
+from sensors_node.frame_cdr import FrameWriter
 from sensors_node.models import SensorSuite
 from sensors_node.truth_cdr import decode_truth
-from sensors_node.types import Measurement
 
 
 class SensorsNode:
@@ -29,43 +29,19 @@ class SensorsNode:
         self.counts = dict.fromkeys(BY_SENSOR, 0)  # samples published per unit
         rosnode.subscribe(node, "/truth/state", self._on_truth, raw=True)  # read by truth_cdr
         self.ready_pub = rosnode.ready_publisher(node)
-        from membrane_sil_interfaces.msg import SensorFrame
-
-        # messages refilled for every step (publish copies at once): the frame, and per unit a pool of
-        # element messages that grows to the most samples the unit has had in one step
-        self.frame = SensorFrame()
-        self.pools: dict[str, list[Any]] = {c.sensor: [] for c in CHANNELS}
+        # the frame written as CDR bytes (frame_cdr.py): rclpy's message objects cost more than the bytes
+        self.frame_writer = FrameWriter({c.sensor: rosnode.msg_class(c.msgtype)() for c in CHANNELS})
         self.tool_pubs = {c.sensor: self.endpoints.pubs[c.topic] for c in CHANNELS}
-
-    def _element(self, m: Measurement, index: int) -> Any:
-        """The `index`-th message of the step for the measurement's unit, by its row of the channel table."""
-        channel = BY_SENSOR[m.sensor]
-        pool = self.pools[m.sensor]
-        if index == len(pool):
-            pool.append(rosnode.msg_class(channel.msgtype)())
-        msg = pool[index]
-        rosnode.stamp(msg.header, m.time_ns)
-        msg.header.frame_id = channel.frame_id
-        channel.to_message(m.value, msg)
-        return msg
 
     def _on_truth(self, raw: bytes) -> None:
         truth, step = decode_truth(raw)
-        samples: dict[str, list[Any]] = {sensor: [] for sensor in self.pools}
-        for m in self.suite.sample(truth):
-            items = samples[m.sensor]
-            items.append(self._element(m, len(items)))
-        frame = self.frame
-        rosnode.stamp(frame.header, truth.time_ns)
-        frame.step = step
-        for sensor, items in samples.items():
-            setattr(frame, sensor, items)
-            self.counts[sensor] += len(items)
+        frame, samples = self.frame_writer.frame(truth.time_ns, step, self.suite.sample(truth))
         self.endpoints.pubs[SENSOR_FRAME_TOPIC].publish(frame)
-        for sensor, items in samples.items():  # the tool copies, while a tool reads them
-            if items and self.tool_pubs[sensor].get_subscription_count():
+        for sensor, items in samples.items():
+            self.counts[sensor] += len(items)
+            if items and self.tool_pubs[sensor].get_subscription_count():  # the tool copies, while read
                 for msg in items:
-                    self.tool_pubs[sensor].publish(msg)
+                    self.tool_pubs[sensor].publish(self.frame_writer.element_bytes(sensor, msg))
         faults = tuple(self.suite.active_fault(name) for name in self.suite.models)
         levels = tuple(rosnode.OK if f is None else rosnode.WARN for f in faults)
         self.diagnostics.maybe_publish(truth.time_ns, levels, lambda: self._statuses(faults))

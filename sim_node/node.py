@@ -21,8 +21,9 @@ import numpy as np
 from rclpy.duration import Duration
 
 from membrane_sil import astro as sun
-from membrane_sil import membrane_layout, rosnode, simtime
+from membrane_sil import cdr, membrane_layout, rosnode, simtime
 from membrane_sil import viz_msgs as viz
+from membrane_sil.msg_layouts import TRUTH_STATE
 from membrane_sil.params import load_yaml
 from membrane_sil.topics import GRAPH_NODES, SIM
 from sim_node.actuator_faults import ActuatorFaults, parse_actuator_faults
@@ -34,19 +35,17 @@ EXIT_OK, EXIT_STARTUP, EXIT_PLANT = 0, 2, 3
 ACK_BUDGET_S = 5.0  # wall s for the final samples to be acknowledged by every reader
 
 
-def _vec(v: Any, a: Any) -> None:
-    v.x, v.y, v.z = float(a[0]), float(a[1]), float(a[2])
-
-
 def _doubles(a: np.ndarray) -> array.array:
     out = array.array("d")
     out.frombytes(np.ascontiguousarray(a, dtype=np.float64).tobytes())
     return out
 
 
+_NO_MEMBRANE = np.zeros(0)
+
+
 class SimNode:
     def __init__(self, node: Any, cfg: dict[str, Any], stop: rosnode.StopFlag) -> None:
-        from membrane_sil_interfaces.msg import TruthState
         from rosgraph_msgs.msg import Clock
 
         self.node, self.cfg, self.stop = node, cfg, stop
@@ -83,7 +82,6 @@ class SimNode:
         outputs = cfg["outputs"]
         self.membrane_every = simtime.every_steps(float(outputs["membrane_period_s"]), self.period_ns)
         self.viz_every = simtime.every_steps(float(outputs["viz_period_s"]), self.period_ns)
-        self._no_membrane = _doubles(np.zeros(0))
         self.pending: dict[int, Any] = {}
         rosnode.subscribe(node, "/acs/actuator_cmd", self._on_command)
         self.ready: set[str] = set()
@@ -92,7 +90,6 @@ class SimNode:
         node.create_subscription(NodeReady, rosnode.READY_TOPIC, self._on_ready, rosnode.READY_QOS)
         self._clock_msg = Clock()
         self._clock_pub = self.endpoints.pubs["/clock"]
-        self._truth_msg = TruthState()
         from geometry_msgs.msg import PoseStamped, TransformStamped
         from sensor_msgs.msg import PointCloud2
         from tf2_msgs.msg import TFMessage
@@ -169,33 +166,33 @@ class SimNode:
     # -- publishing -------------------------------------------------------------------------
     def publish_state(self, truth: PlantTruth) -> None:
         t_ns = self.stepper.step * self.period_ns
-        m = self._truth_msg
-        rosnode.stamp(m.header, t_ns)
-        m.header.frame_id = "eci"
-        m.step = self.stepper.step
         q = truth.hub_attitude_eci
-        m.hub_attitude_eci.x, m.hub_attitude_eci.y, m.hub_attitude_eci.z, m.hub_attitude_eci.w = map(float, q)
-        _vec(m.hub_angular_velocity_body, truth.hub_angular_velocity_body)
-        _vec(m.position_eci, truth.position_eci)
-        _vec(m.velocity_eci, truth.velocity_eci)
-        _vec(m.magnetic_field_eci, truth.magnetic_field_eci)
-        _vec(m.magnetic_field_body, truth.magnetic_field_body)
-        _vec(m.spin_axis_eci, truth.spin_axis_eci)
         sun_eci = sun.sun_direction_eci(self.epoch_jd + t_ns * 1e-9 / 86400.0)
-        _vec(m.sun_direction_eci, sun_eci)
-        m.in_eclipse = sun.in_cylindrical_shadow(truth.position_eci, sun_eci, self.shadow_radius_m)
-        m.particle_count = int(truth.membrane_positions_body.shape[0])
         # the membrane (5.3 kB of the 5.6 kB message) only every outputs.membrane_period_s: the
         # camera's samples and the tools need no more (docs/frames.md)
         with_membrane = self.stepper.step % self.membrane_every == 0
-        m.membrane_positions_body = (
-            _doubles(truth.membrane_positions_body.ravel()) if with_membrane else self._no_membrane
+        membrane = truth.membrane_positions_body
+        # written as CDR bytes (membrane_sil/cdr.py): rclpy's message objects cost more than the bytes
+        state = (
+            (t_ns, "eci"),
+            self.stepper.step,
+            q,
+            truth.hub_angular_velocity_body,
+            truth.position_eci,
+            truth.velocity_eci,
+            truth.magnetic_field_eci,
+            truth.magnetic_field_body,
+            truth.spin_axis_eci,
+            sun_eci,
+            sun.in_cylindrical_shadow(truth.position_eci, sun_eci, self.shadow_radius_m),
+            int(membrane.shape[0]),
+            membrane.ravel() if with_membrane else _NO_MEMBRANE,
+            self.stepper.produced.mtq_dipole_body,
+            self.stepper.produced.loop_currents,
+            self.stepper.counters.rejected_commands,
+            truth.energy_j,
         )
-        _vec(m.mtq_dipole_applied, self.stepper.produced.mtq_dipole_body)
-        m.loop_currents_applied = _doubles(self.stepper.produced.loop_currents)
-        m.rejected_commands = self.stepper.counters.rejected_commands
-        m.energy_j = float(truth.energy_j)
-        self.endpoints.pubs["/truth/state"].publish(m)
+        self.endpoints.pubs["/truth/state"].publish(cdr.encode(TRUTH_STATE, state))
         if with_membrane:
             viz.fill_cloud(self._cloud, t_ns, viz.BODY, truth.membrane_positions_body)
             self.endpoints.pubs["/truth/membrane_cloud"].publish(self._cloud)

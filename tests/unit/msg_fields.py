@@ -1,4 +1,5 @@
-"""Every field of an rclpy message, flattened to dotted paths (arrays as lists): for comparing messages."""
+"""Every field of an rclpy message, flattened to dotted paths (arrays as lists, messages in them as
+dicts): for comparing messages."""
 
 from __future__ import annotations
 
@@ -12,5 +13,11 @@ def message_fields(m: Any, prefix: str = "") -> dict[str, Any]:
         if hasattr(v, "get_fields_and_field_types"):
             out |= message_fields(v, f"{prefix}{name}.")
         else:
-            out[prefix + name] = list(v) if hasattr(v, "__len__") and not isinstance(v, str) else v
+            out[prefix + name] = _plain(v)
     return out
+
+
+def _plain(v: Any) -> Any:
+    if isinstance(v, str) or not hasattr(v, "__len__"):
+        return v
+    return [message_fields(e) if hasattr(e, "get_fields_and_field_types") else e for e in v]

@@ -1,8 +1,9 @@
 """The CDR writer (membrane_sil/cdr.py) gives bytes that rclpy deserialises to the same message, field
-for field, for the messages acs_node writes that way (ActuatorCommand, AcsStatus, AttitudeEstimate):
-strings of every length modulo 4 (non-ASCII included), 0-7 loops, frame ids of every length. The bytes
-differ from rclpy's own serialisation only in padding: rclpy leaves alignment gaps as they were in
-memory (not zeros), the writer zeroes them, so equal messages give equal bytes."""
+for field, for the messages the nodes write that way (ActuatorCommand, AcsStatus, AttitudeEstimate,
+TruthState): strings of every length modulo 4 (non-ASCII included), sequences of 0 to 663 doubles (a
+membrane), frame ids of every length. The bytes differ from rclpy's own serialisation only in padding:
+rclpy leaves alignment gaps as they were in memory (not zeros), the writer zeroes them, so equal
+messages give equal bytes."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import numpy as np
 import pytest
 
 from membrane_sil import cdr, rosnode
-from membrane_sil.msg_layouts import ACS_STATUS, ACTUATOR_COMMAND, ATTITUDE_ESTIMATE
+from membrane_sil.msg_layouts import ACS_STATUS, ACTUATOR_COMMAND, ATTITUDE_ESTIMATE, TRUTH_STATE
 from tests.unit.msg_fields import message_fields
 
 
@@ -36,8 +37,8 @@ def _values(layout: cdr.Layout, rng: np.random.Generator) -> tuple[Any, ...]:
             out.append(int(rng.integers(0, 2**31 if kind == "u32" else 2**50)))
         elif kind == "str":
             out.append(_text(rng))
-        elif kind == "f64[]":
-            out.append(rng.standard_normal(int(rng.integers(0, 8))))
+        elif kind == "f64[]":  # up to a membrane's positions (written at once)
+            out.append(rng.standard_normal(int(rng.choice([0, 1, 3, 7, 663]))))
     return tuple(out)
 
 
@@ -64,6 +65,7 @@ def _fill(msg: Any, layout: cdr.Layout, values: tuple[Any, ...]) -> Any:
         ("membrane_sil_interfaces/msg/ActuatorCommand", ACTUATOR_COMMAND),
         ("membrane_sil_interfaces/msg/AcsStatus", ACS_STATUS),
         ("membrane_sil_interfaces/msg/AttitudeEstimate", ATTITUDE_ESTIMATE),
+        ("membrane_sil_interfaces/msg/TruthState", TRUTH_STATE),
     ],
 )
 @pytest.mark.parametrize("seed", range(12))

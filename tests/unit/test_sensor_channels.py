@@ -240,10 +240,11 @@ def test_messages_and_inputs_identical_to_the_conversions_replaced(measurements:
             assert np.array_equal(g, w) and np.asarray(g).dtype == np.asarray(w).dtype
 
 
-def test_gps_fix_constant_is_the_message_constant() -> None:
-    from membrane_sil.sensor_channels import GPS_FIX
+def test_gps_fix_constants_are_the_message_constants() -> None:
+    from membrane_sil.sensor_channels import GPS_FIX, GPS_NO_FIX
 
-    assert message_class(BY_SENSOR["gps"].msgtype).FIX == GPS_FIX
+    cls = message_class(BY_SENSOR["gps"].msgtype)
+    assert (cls.FIX, cls.NO_FIX) == (GPS_FIX, GPS_NO_FIX)
 
 
 # -- order -------------------------------------------------------------------------------------------

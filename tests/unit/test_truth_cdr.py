@@ -1,6 +1,6 @@
 """sensors_node's CDR reader of /truth/state equals rclpy's deserialisation followed by a field-by-field
 copy (`truth_sample` below, what the adapter did before), for truth with and without the membrane and
-any loop count."""
+any loop count, serialized by rclpy or by sim_node's writer (membrane_sil/cdr.py)."""
 
 from __future__ import annotations
 
@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from membrane_sil import rosnode
+from membrane_sil import cdr, rosnode
+from membrane_sil.msg_layouts import TRUTH_STATE
 from sensors_node.truth_cdr import TruthDecodeError, decode_truth
 from sensors_node.types import TruthSample
 
@@ -75,7 +76,13 @@ def test_decoded_truth_equals_the_rclpy_message(n_membrane: int, n_loops: int, f
     from rclpy.serialization import serialize_message
 
     msg = _truth(n_membrane, n_loops, frame_id)
-    sample, step = decode_truth(serialize_message(msg))
+    # as rclpy writes it, and as sim_node does (membrane_sil/cdr.py)
+    for raw in (serialize_message(msg), cdr.encode(TRUTH_STATE, cdr.values_of(msg, TRUTH_STATE))):
+        _check(decode_truth(raw), msg)
+
+
+def _check(decoded: tuple[TruthSample, int], msg: Any) -> None:
+    sample, step = decoded
     want = truth_sample(msg)
     assert (step, sample.time_ns, want.time_ns) == (12345, 1234_500_000_000, 1234_500_000_000)
     for name, value in vars(want).items():
