@@ -93,7 +93,7 @@ def test_lockstep_run_keeps_every_step(tmp_path: Path, ros_domain: int) -> None:
 
 def test_same_seed_same_truth_at_two_speeds(tmp_path: Path, ros_domain: int) -> None:
     """Same seed and options => bit-identical truth, whatever the pace, for both lockstep options."""
-    runs = []
+    runs, raw = [], []
     delay1 = "lockstep.actuation_delay_steps=1"
     cases = (
         ("a", ()),
@@ -107,13 +107,38 @@ def test_same_seed_same_truth_at_two_speeds(tmp_path: Path, ros_domain: int) -> 
         assert rc == 0, output
         assert s["lockstep_misses"] == 0
         runs.append([truth_tuple(m) for _, m in messages(Path(s["bag"]), "/truth/state")])
+        raw.append(_raw_per_step(Path(s["bag"])))
         if name in ("b", "e"):
             assert s["real_time_factor"] <= 2.1  # the speed limit was in force
     assert len(runs[0]) == len(runs[3]) == 151
     assert runs[0] == runs[1]  # same seed, different pace: bit-identical truth
+    # ... and the same bag bytes for every per-step topic (the nodes write them with zeroed padding,
+    # membrane_sil/cdr.py; rclpy's serialisation leaves memory in the alignment gaps)
+    assert raw[0] == raw[1] and raw[3] == raw[4]
     assert runs[0] != runs[2]  # a different seed changes the sensor noise, hence the closed loop
     assert runs[3] == runs[4]  # pipelined: the same at any pace
     assert runs[0] != runs[3]  # the one-step actuation delay changes the closed loop
+
+
+PER_STEP = (
+    "/truth/state",
+    "/sensors/frame",
+    "/acs/actuator_cmd",
+    "/acs/status",
+    "/acs/attitude_estimate",
+    "/clock",
+)
+
+
+def _raw_per_step(bag: Path) -> dict[str, list[bytes]]:
+    from mcap.reader import make_reader
+
+    out: dict[str, list[bytes]] = {t: [] for t in PER_STEP}
+    with open(next(bag.glob("*.mcap")), "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages(topics=list(PER_STEP)):
+            out[channel.topic].append(message.data)
+    assert all(len(v) == 151 for v in out.values()), {t: len(v) for t, v in out.items()}
+    return out
 
 
 def test_pipelined_lockstep_applies_each_command_one_step_later(tmp_path: Path, ros_domain: int) -> None:
