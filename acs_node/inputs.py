@@ -11,12 +11,9 @@ from __future__ import annotations
 from typing import Any
 
 from acs_node.flight_software import SensorFrame
+from membrane_sil.cdr import stamp_ns
 from membrane_sil.commands import ModeRequest, request_from_message
 from membrane_sil.sensor_channels import CHANNELS
-
-
-def stamp_ns(header: Any) -> int:
-    return int(header.stamp.sec) * 1_000_000_000 + int(header.stamp.nanosec)
 
 
 def mode_request(msg: Any) -> ModeRequest:

@@ -26,6 +26,8 @@ from typing import Any
 
 import numpy as np
 
+from membrane_sil import simtime
+
 CDR_LE = b"\x00\x01"
 
 # A layout: (field name, kind) in the message's order (membrane_sil/msg_layouts.py). Kinds: "header"
@@ -46,6 +48,9 @@ class CdrError(ValueError):
     pass
 
 
+MALFORMED = (struct.error, ValueError, IndexError, UnicodeDecodeError)  # what short or bad bytes raise
+
+
 def align(offset: int, size: int) -> int:
     return (offset + size - 1) // size * size
 
@@ -58,7 +63,8 @@ def payload(raw: bytes, topic: str) -> memoryview:
 
 
 def stamp_ns(header: Any) -> int:
-    return int(header.stamp.sec) * 1_000_000_000 + int(header.stamp.nanosec)
+    """The stamp of a Header read here, from rclpy or from rosbags, in integer nanoseconds."""
+    return simtime.join_ns(int(header.stamp.sec), int(header.stamp.nanosec))
 
 
 def _header(buf: memoryview, o: int) -> tuple[Any, int]:
@@ -168,12 +174,9 @@ def decode(raw: bytes, topic: str, layout: Layout) -> Any:
     try:
         msg, o = read_message(buf, 0, layout)
         check_end(buf, o)
-    except (struct.error, ValueError, IndexError, UnicodeDecodeError) as e:
+    except MALFORMED as e:
         raise CdrError(f"{topic}: truncated or malformed message ({len(raw)} bytes): {e}") from e
     return msg
-
-
-MALFORMED = (struct.error, ValueError, IndexError, UnicodeDecodeError)
 
 
 # -- writing -------------------------------------------------------------------------------------
