@@ -277,6 +277,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--reuse", action="store_true", help="tabulate finished runs instead of re-running")
     ap.add_argument("--doc", help="replace the sil faults block of this markdown file")
     ap.add_argument("--domain-id", type=int, default=None, help="ROS domain (default: a free one)")
+    ap.add_argument(
+        "--set", action="append", metavar="KEY=VALUE", default=[], help="override a key in every run"
+    )
     args = ap.parse_args(argv)
     scenarios = [Path(s) for s in args.scenarios] or sorted((ROOT / "scenarios").glob("fault_*.yaml"))
     from sil.scenario import ScenarioError, load_scenario
@@ -284,7 +287,7 @@ def main(argv: list[str] | None = None) -> int:
     loaded = []
     for s in scenarios:  # every scenario checked before the first run starts
         try:
-            loaded.append(load_scenario(s))
+            loaded.append(load_scenario(s, args.set))
         except ScenarioError as e:
             print(f"sil faults: invalid scenario {s}: {e}", file=sys.stderr)
             return 2
@@ -301,7 +304,7 @@ def main(argv: list[str] | None = None) -> int:
             # each run in its own `sil run` process, as a user runs it (the recorder node lives in the
             # runner's process: a second run in the same process would meet the first one's)
             cmd = [sys.executable, "-m", "sil.cli", "run", str(source.resolve()), "--out", str(run.resolve())]
-            cmd += ["--quiet"]
+            cmd += ["--quiet"] + [a for kv in args.set for a in ("--set", kv)]
             cmd += ["--no-report"] + ([] if args.domain_id is None else ["--domain-id", str(args.domain_id)])
             p = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
             if not (run / "summary.json").exists():
@@ -310,7 +313,7 @@ def main(argv: list[str] | None = None) -> int:
             status = json.loads((run / "summary.json").read_text())["exit_status"]
             print(f"sil faults: {scn.name}: {status} (exit {p.returncode})", file=sys.stderr, flush=True)
         rows.append(tabulate(run))
-    names = "".join(f" {s}" for s in args.scenarios)
+    names = "".join(f" {s}" for s in args.scenarios) + "".join(f" --set {kv}" for kv in args.set)
     table = markdown(rows, f"sil faults{names} --out DIR")
     (out / "faults.md").write_text(table)
     (out / "faults.json").write_text(json.dumps([asdict(r) for r in rows], indent=2) + "\n")

@@ -1,6 +1,6 @@
 """`sil faults` end to end on the graph faults (the rigid stand-in plant, so it is quick): a node
 killed and a node stalled, each run through the whole graph and tabulated from its own records; a bad
-fault entry refused before anything starts."""
+fault entry and a bad `--set` refused before anything starts."""
 
 from __future__ import annotations
 
@@ -33,6 +33,7 @@ def test_killed_and_stalled_nodes_through_sil_faults(tmp_path: Path, ros_domain:
     )
     out = tmp_path / "matrix"
     cmd = sil_command("faults", str(killed), str(stalled), "--out", str(out), "--domain-id", str(ros_domain))
+    cmd += ["--set", "lockstep.startup_timeout_s=90"]  # reaches every run; changes nothing here
     p = subprocess.run(
         cmd, capture_output=True, text=True, timeout=600, env=graph_environment(ros_domain), cwd=ROOT
     )
@@ -43,6 +44,8 @@ def test_killed_and_stalled_nodes_through_sil_faults(tmp_path: Path, ros_domain:
     assert k["detected_by"] == "sil run: the node's exit" and 20.0 <= k["detected_s"] <= 20.5
     summary = json.loads((out / "killed" / "summary.json").read_text())
     assert summary["node_exit_codes"]["acs_node"] == -9 and summary["sim_duration_s"] < 21.0
+    for run in ("killed", "stalled"):
+        assert "startup_timeout_s: 90.0" in (out / run / "scenario.yaml").read_text()
     s = rows["stalled"]
     assert (
         s["exit_status"] == "completed_with_lockstep_misses"
@@ -54,6 +57,7 @@ def test_killed_and_stalled_nodes_through_sil_faults(tmp_path: Path, ros_domain:
     assert 1 <= summary["lockstep_misses"] <= 2 and summary["sim_duration_s"] == pytest.approx(60.0)
     assert 200 <= summary["lockstep_missed_steps"][0] <= 205
     assert "| `killed` |" in (out / "faults.md").read_text()
+    assert "--set lockstep.startup_timeout_s=90 --out DIR" in (out / "faults.md").read_text()
     # a second call tabulates the same runs without running them again
     again = subprocess.run(
         [*cmd, "--reuse"],
@@ -88,3 +92,15 @@ def test_a_bad_fault_entry_is_refused_before_any_run(tmp_path: Path) -> None:
         cwd=ROOT,
     )
     assert run.returncode == 2 and "sensors.faults[0].t" in run.stderr
+
+
+def test_a_bad_set_is_refused_before_any_run(tmp_path: Path) -> None:
+    p = subprocess.run(
+        sil_command("faults", "--out", str(tmp_path / "out"), "--set", "lockstep.actuation_delay_steps=2"),
+        capture_output=True,
+        text=True,
+        timeout=60,
+        cwd=ROOT,
+    )
+    assert p.returncode == 2 and "'lockstep.actuation_delay_steps': 2" in p.stderr
+    assert not (tmp_path / "out").exists()
