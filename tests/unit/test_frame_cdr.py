@@ -16,36 +16,7 @@ from membrane_sil import rosnode
 from membrane_sil.cdr import CdrError
 from membrane_sil.msg_layouts import UNITS as LAYOUTS
 from membrane_sil.sensor_channels import CHANNELS
-
-
-def _value(sensor: str, rng: np.random.Generator) -> dict[str, Any]:
-    v3 = rng.standard_normal
-    n = int(rng.integers(0, 8))
-    return {
-        "gyro": {"angular_velocity": v3(3), "variance": float(rng.random())},
-        "star_tracker": {
-            "orientation": v3(4),
-            "valid": bool(rng.random() < 0.5),
-            "status": int(rng.integers(0, 6)),
-            "sigma": v3(3),
-        },
-        "magnetometer": {"field": v3(3), "variance": float(rng.random())},
-        "gps": {
-            "fix": bool(rng.random() < 0.5),
-            "position": v3(3),
-            "velocity": v3(3),
-            "position_sigma_m": float(rng.random()),
-            "velocity_sigma_mps": float(rng.random()),
-        },
-        "membrane_camera": {
-            "valid": bool(rng.random() < 0.5),
-            "indices": rng.integers(0, 221, n),
-            "displacement": v3((n, 3)),
-        },
-        "sun_sensor": {"direction": v3(3), "valid": bool(rng.random() < 0.5)},
-        "mtq_telemetry": {"dipole": v3(3)},
-        "loop_telemetry": {"current": v3(n)},
-    }[sensor]
+from tests.unit.sensor_samples import random_sample
 
 
 def _frame(seed: int) -> Any:
@@ -62,7 +33,7 @@ def _frame(seed: int) -> Any:
             msg = rosnode.msg_class(channel.msgtype)()
             rosnode.stamp(msg.header, int(rng.integers(0, 10**13)))
             msg.header.frame_id = "f" * int(rng.integers(0, 8))
-            channel.to_message(_value(channel.sensor, rng), msg)
+            channel.to_message(random_sample(channel.sensor, rng), msg)
             items.append(msg)
         setattr(frame, channel.sensor, items)
     return frame

@@ -17,14 +17,15 @@ from membrane_sil.sensor_channels import CHANNELS
 from sensors_node.frame_cdr import FrameWriter
 from sensors_node.types import Measurement
 from tests.unit.msg_fields import message_fields
-from tests.unit.test_frame_cdr import _value
+from tests.unit.sensor_samples import random_sample
 
 
 def _measurements(rng: np.random.Generator) -> list[Measurement]:
     out = []
     for channel in CHANNELS:
         for _ in range(int(rng.integers(0, 4))):
-            out.append(Measurement(channel.sensor, int(rng.integers(0, 10**13)), _value(channel.sensor, rng)))
+            t_ns = int(rng.integers(0, 10**13))
+            out.append(Measurement(channel.sensor, t_ns, random_sample(channel.sensor, rng)))
     rng.shuffle(out)  # the suite's order across units; within a unit, the order is kept
     return out
 
