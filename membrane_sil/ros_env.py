@@ -7,11 +7,12 @@ LOCALHOST here, in the project's own code, before rclpy is initialised, and each
 
 from __future__ import annotations
 
+import contextlib
 import os
+import socket
 import sys
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any
 
 DISCOVERY_RANGE = "LOCALHOST"
 FASTDDS_PROFILE = Path(__file__).resolve().parent / "fastdds_profile.xml"
@@ -76,9 +77,8 @@ _BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS
 
 
 class _RotatingDomains:
-    """domain_coordinator selector that starts at a per-process pseudo-random domain and moves on,
-    so a domain released a moment ago (its processes may still be leaving) is not handed out again
-    at once. domain_coordinator still guarantees no two live reservations share a domain."""
+    """Domains to try: from a per-process pseudo-random one onwards, so a domain released a moment ago
+    (its processes may still be leaving) is not handed out again at once."""
 
     _next = (os.getpid() * 7919 + int.from_bytes(os.urandom(2), "little")) % 100
 
@@ -87,8 +87,27 @@ class _RotatingDomains:
         return _RotatingDomains._next + 1
 
 
-def reserve_domain() -> Any:
-    """Context manager: a ROS domain (1..100) reserved machine-wide for as long as it is held."""
-    from domain_coordinator import domain_id
+@contextlib.contextmanager
+def reserve_domain() -> Iterator[int]:
+    """A ROS domain (1..100) reserved machine-wide for as long as it is held: the port
+    domain_coordinator.PORT_BASE + domain bound on 127.0.0.1, as launch_testing's domain_coordinator
+    does (so the two respect each other's reservations). Not domain_coordinator.domain_id itself: it
+    yields inside `except OSError`, so an OSError raised in the caller's block (a full disk, a
+    refused path) is swallowed and turns into "generator didn't stop after throw()"."""
+    from domain_coordinator.impl import PORT_BASE
 
-    return domain_id(_RotatingDomains())
+    selector = _RotatingDomains()
+    for _ in range(100):
+        s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+        domain = selector()
+        try:
+            s.bind(("127.0.0.1", PORT_BASE + domain))
+        except OSError:
+            s.close()
+            continue
+        try:
+            yield domain
+        finally:
+            s.close()
+        return
+    raise RuntimeError("no free ROS domain: all of 1..100 are reserved on this machine")

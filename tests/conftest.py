@@ -20,7 +20,7 @@ os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"  # before anything imp
 def reserve_domain() -> contextlib.AbstractContextManager[int]:
     from membrane_sil.ros_env import reserve_domain as reserve
 
-    return reserve()  # type: ignore[no-any-return]
+    return reserve()
 
 
 def _descendants(root: int) -> list[int]:
