@@ -163,14 +163,16 @@ def run_scenario(
     out_dir: str | Path,
     domain_id: int | None = None,
     progress: bool = True,
-    stream: TextIO = sys.stderr,
+    stream: TextIO | None = None,
     report: bool = True,
     launched_monotonic: float | None = None,
     foxglove_port: int | None = None,
 ) -> RunResult:
     """`launched_monotonic`: when the user's command started (time.monotonic), so that the summary's
     start-up time includes loading the scenario; default: now. `foxglove_port`: serve every topic
-    live on ws://127.0.0.1:PORT (sil/live_view.py; LiveViewError if the port cannot be bound)."""
+    live on ws://127.0.0.1:PORT (sil/live_view.py; LiveViewError if the port cannot be bound).
+    `stream`: where the domain line and progress go; default: sys.stderr at the time of the call."""
+    stream = sys.stderr if stream is None else stream
     ensure_localhost_discovery()
     out = Path(out_dir).resolve()
     out.mkdir(parents=True, exist_ok=True)
@@ -213,13 +215,18 @@ def run_scenario(
         from sil.recorder import Recorder
 
         typestore = make_typestore()  # one for the live view's schemas and the bag's
-        # after the affinity above: the server's threads stay off the lockstep core too
-        live = _start_live_view(foxglove_port, scn.name, stream, typestore)
-        writer = BagWriter(bag_path, typestore=typestore)
-        writer.set_metadata("sil.scenario", scn.to_yaml())
-        for node in configs:
-            writer.set_metadata(f"membrane_sil.params.{node}", (params_dir / f"{node}.yaml").read_text())
-        recorder = Recorder(writer, did, int(scn.data["record"]["truth_decimation"]), live)
+        with contextlib.ExitStack() as opened:  # closed here if the bag or the recorder cannot start
+            # after the affinity above: the server's threads stay off the lockstep core too
+            live = _start_live_view(foxglove_port, scn.name, stream, typestore)
+            if live is not None:
+                opened.callback(live.close)
+            writer = BagWriter(bag_path, typestore=typestore)
+            opened.callback(writer.close)
+            writer.set_metadata("sil.scenario", scn.to_yaml())
+            for node in configs:
+                writer.set_metadata(f"membrane_sil.params.{node}", (params_dir / f"{node}.yaml").read_text())
+            recorder = Recorder(writer, did, int(scn.data["record"]["truth_decimation"]), live)
+            opened.pop_all()  # started: the `finally` below closes them (recorder.close closes the bag)
         env = graph_environment(did)
         procs: dict[str, subprocess.Popen[bytes]] = {}
         logs: dict[str, Any] = {}

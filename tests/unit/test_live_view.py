@@ -8,6 +8,7 @@ import signal
 import socket
 import subprocess
 import sys
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -180,3 +181,30 @@ def test_a_port_taken_after_the_check_still_stops_the_run_before_any_node(
     assert not (out / "bag").exists() and not any((out / "logs").iterdir())  # no bag, no node started
     # the caller's process as it was (the run had moved it off the chain's core and taken the signals)
     assert os.sched_getaffinity(0) == cores and signal.getsignal(signal.SIGINT) is handler
+
+
+@pytest.mark.parametrize("failing", ["sil.bag.BagWriter", "sil.recorder.Recorder"])
+def test_a_bag_or_recorder_that_cannot_start_closes_the_live_view(
+    tmp_path: Path, failing: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import importlib
+
+    module, name = failing.rsplit(".", 1)
+
+    def refuse(*_args: Any, **_kwargs: Any) -> None:
+        raise OSError(f"{name}: no space left on device")
+
+    monkeypatch.setattr(importlib.import_module(module), name, refuse)
+    port = free_port()
+    with pytest.raises(OSError, match="no space left"):
+        main(["run", SCENARIO, "--out", str(tmp_path / "run"), "--foxglove", str(port), "--quiet"])
+    # the server was stopped: its port is free again (the SDK's listener closes on its own thread)
+    for _ in range(50):
+        try:
+            check_port_free(port)
+            break
+        except LiveViewError:
+            time.sleep(0.1)
+    else:
+        check_port_free(port)
+    assert not any((tmp_path / "run" / "logs").iterdir())  # no node started
