@@ -1,7 +1,7 @@
 """The fault matrix through the whole graph (issue 16): every `scenarios/fault_*.yaml` on the membrane
 plant, each one `sil run`, its row tabulated by `sil faults` (sil/faults.py) and asserted: who detected
 the fault and how fast, the mode that followed, the ground commands refused, the recovery, how the run
-ended and that the bag is readable. ~40 min for all on two cores.
+ended and that the bag is readable. ~13 min for all on two cores.
 
 MEMBRANE_SIL_FAULT_RUNS=DIR asserts on the runs of an earlier `sil faults --out DIR` instead of running
 them again (the same rows; what docs/faults.md shows).
