@@ -29,7 +29,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
         except LiveViewError as e:
             print(f"sil run: --foxglove: {e}", file=sys.stderr)
             return 2
-    from sil.runner import run_scenario
+    try:  # an --out that cannot be made is bad input: refused before anything starts
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        print(f"sil run: --out {args.out}: cannot create the folder: {e.strerror}", file=sys.stderr)
+        return 2
+    from sil.runner import EXIT_FAILED, run_scenario
 
     try:
         result = run_scenario(
@@ -44,6 +49,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
     except (FileExistsError, LiveViewError) as e:
         print(f"sil run: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # a full disk, a file that cannot be written: what was opened is closed
+        print(f"sil run: the run failed: {e}", file=sys.stderr)
+        return EXIT_FAILED
     s = result.summary
     print(
         f"sil run: {s['exit_status']}: {s['sim_duration_s']:.1f} s simulated in {s['wall_time_s']:.1f} s "

@@ -185,7 +185,7 @@ def test_a_port_taken_after_the_check_still_stops_the_run_before_any_node(
 
 @pytest.mark.parametrize("failing", ["sil.bag.BagWriter", "sil.recorder.Recorder"])
 def test_a_bag_or_recorder_that_cannot_start_closes_the_live_view(
-    tmp_path: Path, failing: str, monkeypatch: pytest.MonkeyPatch
+    tmp_path: Path, failing: str, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     import importlib
 
@@ -196,8 +196,8 @@ def test_a_bag_or_recorder_that_cannot_start_closes_the_live_view(
 
     monkeypatch.setattr(importlib.import_module(module), name, refuse)
     port = free_port()
-    with pytest.raises(OSError, match="no space left"):
-        main(["run", SCENARIO, "--out", str(tmp_path / "run"), "--foxglove", str(port), "--quiet"])
+    assert main(["run", SCENARIO, "--out", str(tmp_path / "run"), "--foxglove", str(port), "--quiet"]) == 1
+    assert f"sil run: the run failed: {name}: no space left on device" in capsys.readouterr().err
     # the server was stopped: its port is free again (the SDK's listener closes on its own thread)
     for _ in range(50):
         try:
