@@ -51,6 +51,7 @@ from sil.criteria import (
     verdict,
 )
 from sil.dispersions import DispersionError, as_sets, draw, parse_dispersions
+from sil.out_folder import OutFolderError, make_out_folder
 from sil.scenario import ScenarioError, load_scenario
 
 MANIFEST = "campaign.json"
@@ -326,10 +327,10 @@ def main(argv: list[str] | None = None) -> int:
         base, criteria, specs, sha = prepare(args)
         out = Path(args.out).resolve()
         check_folder(out, sha, args.resume)
-    except CampaignError as e:
+        make_out_folder(out)
+    except (CampaignError, OutFolderError) as e:
         print(f"sil campaign: {e}", file=sys.stderr)
         return 2
-    out.mkdir(parents=True, exist_ok=True)
     (out / "runs").mkdir(exist_ok=True)
     (out / MANIFEST).write_text(
         json.dumps(

@@ -29,10 +29,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
         except LiveViewError as e:
             print(f"sil run: --foxglove: {e}", file=sys.stderr)
             return 2
+    from sil.out_folder import OutFolderError, make_out_folder
+
     try:  # an --out that cannot be made is bad input: refused before anything starts
-        Path(args.out).mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        print(f"sil run: --out {args.out}: cannot create the folder: {e.strerror}", file=sys.stderr)
+        make_out_folder(args.out)
+    except OutFolderError as e:
+        print(f"sil run: {e}", file=sys.stderr)
         return 2
     from sil.runner import EXIT_FAILED, run_scenario
 

@@ -33,6 +33,7 @@ from typing import Any
 import yaml
 
 from membrane_sil.commands import MODE_NAMES
+from sil.out_folder import OutFolderError, make_out_folder
 
 ROOT = Path(__file__).resolve().parents[1]
 BEGIN, END = "<!-- sil faults: begin -->", "<!-- sil faults: end -->"
@@ -291,8 +292,11 @@ def main(argv: list[str] | None = None) -> int:
         except ScenarioError as e:
             print(f"sil faults: invalid scenario {s}: {e}", file=sys.stderr)
             return 2
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out = make_out_folder(args.out)
+    except OutFolderError as e:
+        print(f"sil faults: {e}", file=sys.stderr)
+        return 2
     rows = []
     for source, scn in zip(scenarios, loaded, strict=True):
         run = out / scn.name

@@ -1,5 +1,5 @@
-"""`sil run` input that is not a scenario key: an --out folder that cannot be made is refused before
-anything starts (exit 2, named), not a traceback."""
+"""An --out folder that cannot be made is refused before anything starts (exit 2, named), not a
+traceback: `sil run`, `sil faults`, `sil campaign` (sil/out_folder.py)."""
 
 from __future__ import annotations
 
@@ -22,3 +22,15 @@ def test_an_out_folder_that_cannot_be_made_is_refused(
     assert main(["run", SCENARIO, "--out", str(out), "--quiet"]) == 2
     assert f"sil run: --out {out}: cannot create the folder: Not a directory" in capsys.readouterr().err
     assert blocker.read_text() == ""
+
+
+@pytest.mark.parametrize("command", ["faults", "campaign"])
+def test_sil_faults_and_campaign_refuse_it_too(
+    tmp_path: Path, command: str, capsys: pytest.CaptureFixture[str]
+) -> None:
+    blocker = tmp_path / "a_file"
+    blocker.write_text("")
+    out = blocker / "out"
+    args = [command, *([] if command == "faults" else [SCENARIO, "--runs", "1"]), "--out", str(out)]
+    assert main(args) == 2
+    assert f"sil {command}: --out {out}: cannot create the folder: Not a directory" in capsys.readouterr().err
