@@ -1,27 +1,36 @@
 """Process faults: a node of the graph killed or stalled mid-run, from the scenario's `process_faults`.
 
 Entry: {t: s, node: sim_node | sensors_node | acs_node | ground_node, kind: kill | stall, duration_s: s}
-- kill: SIGKILL to the node's process when the sim time reaches `t` (a crash: nothing is flushed);
+- kill: SIGKILL to the node's process at `t` (a crash: nothing is flushed);
 - stall: SIGSTOP at `t`, SIGCONT `duration_s` wall-clock seconds later (a node that hangs: a blocked
   call, a starved CPU). Wall time, because a stalled graph's sim time does not advance.
 
-`sil run` injects them (sil/runner.py) and lists them in summary.json `process_faults_injected`.
+A fault lands at an exact step, whatever the machine's speed: the first step k with t_k >= t
+(`hold_step`). sim_node stops its own process before step k's state goes out (its `hold_steps`); the
+injector sees it stopped, waits until the flight software's outputs of step k-1 are recorded (every
+node has then finished that step), signals the node(s), and continues sim_node. `sil run` injects them
+(sil/runner.py) and lists them in summary.json `process_faults_injected`.
 """
 
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import signal
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
+from membrane_sil import simtime
 from membrane_sil.params import is_number
 from membrane_sil.topics import ACS, GROUND, SENSORS, SIM
 
 NODES = (SIM, SENSORS, ACS, GROUND)
 KEYS = {"t", "node", "kind", "duration_s"}
+SETTLE_S = 5.0  # wall time allowed for step k-1's outputs to be recorded before a fault lands anyway
 
 
 class ProcessFaultError(ValueError):
@@ -70,32 +79,78 @@ def parse_process_faults(entries: Any) -> list[ProcessFault]:
     return out
 
 
-class ProcessFaultInjector:
-    """Polled by the runner's monitor loop with the sim time; signals the node processes."""
+def hold_step(t_s: float, period_s: float) -> int:
+    """The step a fault at `t_s` lands before: the first k with t_k >= t."""
+    return math.ceil(round(t_s * 1e9) / simtime.period_ns(period_s))
 
-    def __init__(self, faults: list[ProcessFault], pids: dict[str, int]) -> None:
+
+def hold_steps(faults: list[ProcessFault], period_s: float) -> list[int]:
+    """sim_node's `hold_steps`: where it stops itself for the injector."""
+    return sorted({hold_step(f.t_s, period_s) for f in faults})
+
+
+def is_stopped(pid: int) -> bool:
+    """The process is stopped by a signal (state T in /proc/PID/stat)."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return False
+    return stat[stat.rindex(")") + 2] == "T"
+
+
+class ProcessFaultInjector:
+    """Polled by the runner's monitor loop; signals the node processes when sim_node holds at a
+    fault's step. `settled()`: the flight software's outputs of the last step are recorded."""
+
+    def __init__(
+        self,
+        faults: list[ProcessFault],
+        pids: dict[str, int],
+        period_s: float,
+        settled: Callable[[], bool] = lambda: True,
+    ) -> None:
         self.pending = sorted(faults, key=lambda f: f.t_s)
         self.pids = pids
+        self.period_s = period_s
+        self.settled = settled
         self.stopped: dict[str, float] = {}  # node -> wall time (monotonic) to continue it
         self.injected: list[dict[str, Any]] = []
 
-    def poll(self, sim_s: float) -> None:
+    def poll(self) -> None:
+        if self.pending and SIM not in self.stopped and is_stopped(self.pids[SIM]):
+            self._inject_at_hold()
         now = time.monotonic()
-        while self.pending and self.pending[0].t_s <= sim_s:
-            f = self.pending.pop(0)
-            pid = self.pids[f.node]
-            sig = signal.SIGKILL if f.kind == "kill" else signal.SIGSTOP
-            with contextlib.suppress(ProcessLookupError):
-                os.kill(pid, sig)
-            if f.kind == "stall":
-                self.stopped[f.node] = now + f.duration_s
-            self.injected.append(
-                {"entry": f.index, "node": f.node, "kind": f.kind, "sim_time_s": round(sim_s, 3)}
-                | ({"wall_duration_s": f.duration_s} if f.kind == "stall" else {})
-            )
         for node, until in list(self.stopped.items()):
             if now >= until:
                 self.resume(node)
+
+    def _inject_at_hold(self) -> None:
+        deadline = time.monotonic() + SETTLE_S
+        while not self.settled() and time.monotonic() < deadline:
+            time.sleep(0.001)
+        step = hold_step(self.pending[0].t_s, self.period_s)
+        killed_sim = False
+        now = time.monotonic()
+        while self.pending and hold_step(self.pending[0].t_s, self.period_s) == step:
+            f = self.pending.pop(0)
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.pids[f.node], signal.SIGKILL if f.kind == "kill" else signal.SIGSTOP)
+            if f.kind == "stall":
+                self.stopped[f.node] = now + f.duration_s
+            killed_sim |= f.node == SIM and f.kind == "kill"
+            self.injected.append(
+                {
+                    "entry": f.index,
+                    "node": f.node,
+                    "kind": f.kind,
+                    "sim_time_s": round(step * simtime.period_ns(self.period_s) * 1e-9, 9),
+                    "step": step,
+                }
+                | ({"wall_duration_s": f.duration_s} if f.kind == "stall" else {})
+            )
+        if not killed_sim and SIM not in self.stopped:  # a stalled sim_node is continued when it is due
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.pids[SIM], signal.SIGCONT)
 
     def resume(self, node: str) -> None:
         with contextlib.suppress(ProcessLookupError):
@@ -103,5 +158,10 @@ class ProcessFaultInjector:
         self.stopped.pop(node, None)
 
     def resume_all(self) -> None:
+        """Every node stopped by a stall, and sim_node if it holds (a run that ends or is interrupted
+        there: each must be able to take its SIGINT)."""
         for node in list(self.stopped):
             self.resume(node)
+        if is_stopped(self.pids[SIM]):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.pids[SIM], signal.SIGCONT)

@@ -32,7 +32,7 @@ from sil.cpu_affinity import (
     pipelined_recorder_batch,
     reserve_chain_core,
 )
-from sil.process_faults import ProcessFaultInjector, parse_process_faults
+from sil.process_faults import ProcessFaultInjector, hold_steps, parse_process_faults
 from sil.scenario import Scenario
 
 if TYPE_CHECKING:
@@ -70,6 +70,8 @@ def node_parameters(scn: Scenario, out_dir: Path, active: list[str]) -> dict[str
             "initial": d["initial"],
             "environment": d["environment"],
             "actuator_faults": d["actuator_faults"],
+            # where it stops itself for `sil run` to inject a process fault (sil/process_faults.py)
+            "hold_steps": hold_steps(parse_process_faults(d["process_faults"]), d["lockstep"]["period_s"]),
         },
         SENSORS: common | scn.node_params["sensors"] | {"seed": scn.seed},
         ACS: common
@@ -254,7 +256,10 @@ def run_scenario(
                     ),
                 )
             injector = ProcessFaultInjector(
-                parse_process_faults(scn.data["process_faults"]), {n: p.pid for n, p in procs.items()}
+                parse_process_faults(scn.data["process_faults"]),
+                {n: p.pid for n, p in procs.items()},
+                float(scn.data["lockstep"]["period_s"]),
+                lambda: recorder.acs_output_complete(_command_per_state(scn, recorder)),
             )
             status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0, injector)
         finally:
@@ -430,7 +435,7 @@ def _monitor(
         sim_rc = _reap(procs[SIM])
         sim_s = recorder.clock_ns * 1e-9
         if injector is not None:
-            injector.poll(sim_s)
+            injector.poll()
         if sim_s > 0 and stepping_since is None:
             stepping_since = time.monotonic()
         status = recorder.status
@@ -448,8 +453,8 @@ def _monitor(
             if sim_rc != 0:
                 return "sim_failed", f"sim_node {_exit_text(sim_rc)} (see logs/sim_node.log)"
             return recorder.sim_diagnostics.get("exit_status", f"sim_node exit {sim_rc}"), ""
-        # a process fault is injected when the sim time it names is seen here: poll at 2 ms until the
-        # last one is in (at 15x real time, 50 ms would be 0.75 sim seconds late)
+        # a process fault is injected while sim_node holds at its step: poll at 2 ms until the last one
+        # is in (each 50 ms here would be 50 ms of a stopped graph)
         time.sleep(0.002 if injector is not None and injector.pending else 0.05)
 
 

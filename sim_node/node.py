@@ -7,6 +7,10 @@ k+1 (d = `lockstep.actuation_delay_steps`: 0, the serial chain; 1, pipelined: th
 hold zero actuation). A command that does not arrive within `lockstep.timeout_s` is a counted, logged miss
 (the last command is held). In free mode it paces t_k against the wall clock at
 `lockstep.real_time_factor` and applies the newest command it has.
+
+At each step of `hold_steps` (written by `sil run` from the scenario's process faults) it stops its own
+process (SIGSTOP) before that step's state goes out; `sil run` injects the faults due there and
+continues it (sil/process_faults.py), so a process fault lands at an exact step.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ from __future__ import annotations
 import array
 import math
 import os
+import signal
 import time
 from typing import Any
 
@@ -61,6 +66,7 @@ class SimNode:
         self.period_ns = simtime.period_ns(float(lock["period_s"]))
         self.active_nodes = list(cfg.get("graph_nodes", GRAPH_NODES))
         self.exit_on_completion = bool(cfg.get("exit_on_completion", True))
+        self.hold_steps = {int(k) for k in cfg.get("hold_steps", [])}
         env = cfg["environment"]
         self.epoch_jd = sun.parse_epoch(str(env["epoch_utc"]))
         self.shadow_radius_m = float(env["shadow_earth_radius_m"])
@@ -275,6 +281,18 @@ class SimNode:
             return None
         return self.pending.pop(k)
 
+    def _hold(self) -> None:
+        """Stopped here until `sil run` has injected the process faults of this step and continues
+        this process. Pipelined, the previous step's command is awaited first: every node has then
+        finished its step (as in the serial chain at this point), so the fault lands between steps."""
+        k = self.stepper.step
+        if self.mode == "lockstep" and self.delay_steps and k >= self.delay_steps:
+            rosnode.wait_until(
+                self.executor, self.stop, lambda: k - 1 in self.pending, self.timeout_s, poll_s=0.5
+            )
+        self.log.info(f"holding at step {k} (t = {k * self.period_ns * 1e-9:g} s) for a process fault")
+        os.kill(os.getpid(), signal.SIGSTOP)
+
     def _pace(self, t_ns: int, speed: float) -> None:
         target = self.wall_start + t_ns * 1e-9 / speed
         while not self.stop.stop:
@@ -304,6 +322,8 @@ class SimNode:
         consecutive = 0  # lockstep misses in a row
         try:
             while not self.stop.stop:
+                if self.stepper.step in self.hold_steps:
+                    self._hold()
                 self.publish_state(self.stepper.truth())
                 if self.stepper.step % diag_every == 0:
                     if self._refuse_foreign_graph():

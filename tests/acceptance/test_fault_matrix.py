@@ -92,7 +92,7 @@ EXPECTED: dict[str, dict[str, Any]] = {
     ),
     "fault_node_killed": dict(
         by="sil run: the node's exit",
-        latency=(0.0, 0.5),
+        latency=(0.0, 0.0),  # it lands at an exact step (docs/faults.md, "Graph faults")
         mode=None,
         refused=0,
         recovery="—",
@@ -100,7 +100,7 @@ EXPECTED: dict[str, dict[str, Any]] = {
     ),
     "fault_node_stall": dict(
         by="sim_node: lockstep timeout (10 s wall)",
-        latency=(0.0, 0.5),
+        latency=(0.0, 0.15),  # the first step on a held command: 300.0 s, pipelined 300.1 s
         mode=None,
         refused=0,
         recovery="—",

@@ -41,9 +41,14 @@ def test_killed_and_stalled_nodes_through_sil_faults(tmp_path: Path, ros_domain:
     rows = {r["scenario"]: r for r in json.loads((out / "faults.json").read_text())}
     k = rows["killed"]
     assert k["exit_status"] == "node_crashed: acs_node killed by SIGKILL (see logs/acs_node.log)"
-    assert k["detected_by"] == "sil run: the node's exit" and 20.0 <= k["detected_s"] <= 20.5
+    assert k["detected_by"] == "sil run: the node's exit" and k["detected_s"] == 20.0
     summary = json.loads((out / "killed" / "summary.json").read_text())
-    assert summary["node_exit_codes"]["acs_node"] == -9 and summary["sim_duration_s"] < 21.0
+    # at an exact step (sim_node holds there for the injector): the truth of t = 20 s is the last one
+    assert summary["node_exit_codes"]["acs_node"] == -9 and summary["sim_duration_s"] == 20.0
+    assert summary["process_faults_injected"][0]["step"] == 200
+    assert (
+        summary["message_counts"]["/acs/status"] == 200 and summary["message_counts"]["/truth/state"] == 201
+    )
     for run in ("killed", "stalled"):
         assert "startup_timeout_s: 90.0" in (out / run / "scenario.yaml").read_text()
     s = rows["stalled"]
@@ -55,7 +60,7 @@ def test_killed_and_stalled_nodes_through_sil_faults(tmp_path: Path, ros_domain:
     # 5 s stopped against a 4 s timeout: one miss, or two when the first samples after the node
     # continues take their ~3 s (docs/faults.md, "Graph faults"); never the three that end the run
     assert 1 <= summary["lockstep_misses"] <= 2 and summary["sim_duration_s"] == pytest.approx(60.0)
-    assert 200 <= summary["lockstep_missed_steps"][0] <= 205
+    assert summary["lockstep_missed_steps"][0] == 200  # the stalled node missed the first step it held
     assert "| `killed` |" in (out / "faults.md").read_text()
     assert "--set lockstep.startup_timeout_s=90 --out DIR" in (out / "faults.md").read_text()
     # a second call tabulates the same runs without running them again

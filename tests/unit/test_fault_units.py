@@ -3,10 +3,12 @@ gate, a one-axis stuck sensor, plant-side loop faults and the process faults `si
 
 from __future__ import annotations
 
+import os
 import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -16,7 +18,14 @@ from acs_node.estimation.orbit import OrbitKnowledge, rk4_two_body
 from acs_node.fdir import Fdir, UnitChecks
 from sensors_node.models import SensorSuite
 from sensors_node.models.suite import parse_faults
-from sil.process_faults import ProcessFaultError, ProcessFaultInjector, parse_process_faults
+from sil.process_faults import (
+    ProcessFaultError,
+    ProcessFaultInjector,
+    hold_step,
+    hold_steps,
+    is_stopped,
+    parse_process_faults,
+)
 from sim_node.actuator_faults import ActuatorFaultError, ActuatorFaults, parse_actuator_faults
 from tests.sensors.conftest import default_params, truth
 from tests.unit.test_fdir import FDIR, gyro_sample
@@ -179,9 +188,27 @@ def test_process_fault_entries_are_checked() -> None:
             parse_process_faults(bad)
 
 
-def test_the_injector_stalls_then_continues_and_kills() -> None:
+def test_a_fault_lands_before_the_first_step_at_or_after_its_time() -> None:
+    assert hold_step(0.0, 0.1) == 0 and hold_step(300.0, 0.1) == 3000 and hold_step(300.05, 0.1) == 3001
+    faults = parse_process_faults(
+        [
+            {"t": 20.0, "node": "acs_node", "kind": "kill"},
+            {"t": 19.95, "node": "sensors_node", "kind": "stall", "duration_s": 1.0},
+        ]
+    )
+    assert hold_steps(faults, 0.1) == [200]  # both land before step 200: one hold
+
+
+def _hold(pid: int) -> None:
+    """As sim_node does at a hold step: its process stopped by SIGSTOP."""
+    os.kill(pid, signal.SIGSTOP)
+    assert _wait_state(pid, "T") and is_stopped(pid)
+
+
+def test_the_injector_lands_faults_while_sim_node_holds_and_continues_it() -> None:
     sleeper = [sys.executable, "-c", "import time; time.sleep(60)"]
-    a, b = subprocess.Popen(sleeper), subprocess.Popen(sleeper)
+    sim, a, b = (subprocess.Popen(sleeper) for _ in range(3))
+    settled = {"now": False}
     try:
         faults = parse_process_faults(
             [
@@ -189,28 +216,59 @@ def test_the_injector_stalls_then_continues_and_kills() -> None:
                 {"t": 2.0, "node": "acs_node", "kind": "kill"},
             ]
         )
-        inj = ProcessFaultInjector(faults, {"sensors_node": a.pid, "acs_node": b.pid})
-        inj.poll(0.5)
-        assert inj.injected == []
-        inj.poll(1.0)
-        assert _wait_state(a.pid, "T") and "sensors_node" in inj.stopped  # stopped
+        pids = {"sim_node": sim.pid, "sensors_node": a.pid, "acs_node": b.pid}
+        inj = ProcessFaultInjector(faults, pids, 0.1, lambda: settled["now"])
+        inj.poll()
+        assert inj.injected == [] and not is_stopped(sim.pid)  # sim_node running: nothing lands
+        _hold(sim.pid)
+        threading.Timer(0.2, lambda: settled.update(now=True)).start()
+        t0 = time.monotonic()
+        inj.poll()  # waits for the last step's outputs to be recorded, then lands the stall
+        assert time.monotonic() - t0 >= 0.15
+        assert _wait_state(a.pid, "T") and "sensors_node" in inj.stopped
+        assert _wait_state(sim.pid, "S")  # sim_node continued
         time.sleep(0.35)
-        inj.poll(1.5)
-        assert _wait_state(a.pid, "S") and not inj.stopped  # continued (sleeping again)
-        inj.poll(2.0)
-        assert b.wait(timeout=5) == -signal.SIGKILL
-        assert [i["kind"] for i in inj.injected] == ["stall", "kill"]
-        assert inj.injected[0] == {
-            "entry": 0,
-            "node": "sensors_node",
-            "kind": "stall",
-            "sim_time_s": 1.0,
-            "wall_duration_s": 0.3,
-        }
+        inj.poll()
+        assert _wait_state(a.pid, "S") and not inj.stopped  # the stalled node continued
+        _hold(sim.pid)
+        inj.poll()
+        assert b.wait(timeout=5) == -signal.SIGKILL and _wait_state(sim.pid, "S")
+        assert inj.injected == [
+            {
+                "entry": 0,
+                "node": "sensors_node",
+                "kind": "stall",
+                "sim_time_s": 1.0,
+                "step": 10,
+                "wall_duration_s": 0.3,
+            },
+            {"entry": 1, "node": "acs_node", "kind": "kill", "sim_time_s": 2.0, "step": 20},
+        ]
     finally:
-        for p in (a, b):
+        for p in (sim, a, b):
             p.kill()
             p.wait()
+
+
+def test_a_stalled_sim_node_stays_stopped_until_due_and_resume_all_continues_a_hold() -> None:
+    sleeper = [sys.executable, "-c", "import time; time.sleep(60)"]
+    sim = subprocess.Popen(sleeper)
+    try:
+        faults = parse_process_faults([{"t": 1.0, "node": "sim_node", "kind": "stall", "duration_s": 0.3}])
+        inj = ProcessFaultInjector(faults, {"sim_node": sim.pid}, 0.1)
+        _hold(sim.pid)
+        inj.poll()
+        time.sleep(0.1)
+        assert is_stopped(sim.pid) and "sim_node" in inj.stopped  # the stall, not the hold's release
+        time.sleep(0.25)
+        inj.poll()
+        assert _wait_state(sim.pid, "S")
+        _hold(sim.pid)  # a run interrupted while sim_node holds: it must take its SIGINT
+        inj.resume_all()
+        assert _wait_state(sim.pid, "S")
+    finally:
+        sim.kill()
+        sim.wait()
 
 
 def _wait_state(pid: int, state: str, timeout_s: float = 5.0) -> bool:
