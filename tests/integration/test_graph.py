@@ -115,6 +115,10 @@ def test_same_seed_same_truth_at_two_speeds(tmp_path: Path, ros_domain: int) -> 
     # ... and the same bag bytes for every per-step topic (the nodes write them with zeroed padding,
     # membrane_sil/cdr.py; rclpy's serialisation leaves memory in the alignment gaps)
     assert raw[0] == raw[1] and raw[3] == raw[4]
+    # every other topic too, but the two that carry wall times; as multisets: /tf has two writers
+    # (sim_node, acs_node) whose messages may interleave either way
+    other = [_raw_others(tmp_path / name / "bag") for name in ("a", "b")]
+    assert {"/tf", "/truth/membrane_reference", "/acs/mode_ack"} <= set(other[0]) and other[0] == other[1]
     assert runs[0] != runs[2]  # a different seed changes the sensor noise, hence the closed loop
     assert runs[3] == runs[4]  # pipelined: the same at any pace
     assert runs[0] != runs[3]  # the one-step actuation delay changes the closed loop
@@ -139,6 +143,20 @@ def _raw_per_step(bag: Path) -> dict[str, list[bytes]]:
             out[channel.topic].append(message.data)
     assert all(len(v) == 151 for v in out.values()), {t: len(v) for t, v in out.items()}
     return out
+
+
+WALL_TIMES = ("/diagnostics", "/sim/diagnostics")  # wall time, real-time factor: never the same twice
+
+
+def _raw_others(bag: Path) -> dict[str, list[bytes]]:
+    from mcap.reader import make_reader
+
+    out: dict[str, list[bytes]] = {}
+    with open(next(bag.glob("*.mcap")), "rb") as f:
+        for _, channel, message in make_reader(f).iter_messages():
+            if channel.topic not in PER_STEP + WALL_TIMES:
+                out.setdefault(channel.topic, []).append(message.data)
+    return {t: sorted(v) for t, v in out.items()}
 
 
 def test_pipelined_lockstep_applies_each_command_one_step_later(tmp_path: Path, ros_domain: int) -> None:
