@@ -1,10 +1,12 @@
-"""Write the "which test costs what" table of docs/benchmarks.md (section 6) from a pytest JUnit report.
+"""Write a "which test costs what" table of docs/benchmarks.md (section 6) from a pytest JUnit report.
 
-    .venv/bin/python -m pytest -q -n 2 --dist loadgroup --junitxml=build/junit.xml
-    .venv/bin/python tools/test_costs.py build/junit.xml --write     # or --print
+    .venv/bin/python -m pytest -q -n 2 --dist loadfile -m "not acceptance" --junitxml=build/junit.xml
+    .venv/bin/python tools/test_costs.py build/junit.xml --write     # or without --write: print it
+    make acceptance PYTEST_ARGS=--junitxml=build/acceptance.xml
+    .venv/bin/python tools/test_costs.py build/acceptance.xml --write --block "acceptance costs" --top 20
 
-The table (between the BEGIN/END markers of docs/benchmarks.md) lists every test file with its total
-time and its costliest tests; the sums are worker time (two workers run in parallel).
+A table (between the BEGIN/END markers of `--block` in docs/benchmarks.md) lists every test file with
+its total time and its costliest tests; the sums are worker time (two workers run in parallel).
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "benchmarks.md"
-BEGIN, END = "<!-- BEGIN test costs -->", "<!-- END test costs -->"
+BLOCK = "test costs"
 
 
 def test_times(junit: Path) -> list[tuple[str, str, float, str]]:
@@ -67,15 +69,23 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("junit", type=Path)
     ap.add_argument("--write", action="store_true", help=f"replace the table in {DOC.relative_to(ROOT)}")
+    ap.add_argument(
+        "--block", default=BLOCK, help=f"the table's markers: <!-- BEGIN BLOCK --> (default {BLOCK!r})"
+    )
+    ap.add_argument("--top", type=int, default=3, help="costliest tests listed per file")
     args = ap.parse_args(argv)
-    text = table(test_times(args.junit))
+    text = table(test_times(args.junit), args.top)
     if not args.write:
         sys.stdout.write(text)
         return 0
+    begin, end = f"<!-- BEGIN {args.block} -->", f"<!-- END {args.block} -->"
     doc = DOC.read_text()
-    head, rest = doc.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    DOC.write_text(f"{head}{BEGIN}\n{text}{END}{tail}")
+    if begin not in doc or end not in doc:
+        print(f"test_costs: no {begin} ... {end} block in {DOC}", file=sys.stderr)
+        return 2
+    head, rest = doc.split(begin, 1)
+    _, tail = rest.split(end, 1)
+    DOC.write_text(f"{head}{begin}\n{text}{end}{tail}")
     return 0
 
 
