@@ -100,14 +100,15 @@ def is_stopped(pid: int) -> bool:
 
 class ProcessFaultInjector:
     """Polled by the runner's monitor loop; signals the node processes when sim_node holds at a
-    fault's step. `settled()`: the flight software's outputs of the last step are recorded."""
+    fault's step k. `settled(k)`: the states before k and the flight software's outputs for them
+    are recorded."""
 
     def __init__(
         self,
         faults: list[ProcessFault],
         pids: dict[str, int],
         period_s: float,
-        settled: Callable[[], bool] = lambda: True,
+        settled: Callable[[int], bool] = lambda _step: True,
     ) -> None:
         self.pending = sorted(faults, key=lambda f: f.t_s)
         self.pids = pids
@@ -125,10 +126,10 @@ class ProcessFaultInjector:
                 self.resume(node)
 
     def _inject_at_hold(self) -> None:
-        deadline = time.monotonic() + SETTLE_S
-        while not self.settled() and time.monotonic() < deadline:
-            time.sleep(0.001)
         step = hold_step(self.pending[0].t_s, self.period_s)
+        deadline = time.monotonic() + SETTLE_S
+        while not self.settled(step) and time.monotonic() < deadline:
+            time.sleep(0.001)
         killed_sim = False
         now = time.monotonic()
         while self.pending and hold_step(self.pending[0].t_s, self.period_s) == step:

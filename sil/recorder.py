@@ -145,6 +145,14 @@ class Recorder:
                 return False
             return self.received["/acs/status"] >= n and self.received["/acs/attitude_estimate"] >= n
 
+    def step_complete(self, step: int, command_per_state: bool) -> bool:
+        """The states of steps 0..step-1 and the ACS's answers to them are in (a process fault lands
+        before `step`: sil/process_faults.py)."""
+        with self.lock:
+            if self.received["/truth/state"] < step:
+                return False
+        return self.acs_output_complete(command_per_state)
+
     def close(self) -> None:
         import rclpy
 

@@ -259,7 +259,7 @@ def run_scenario(
                 parse_process_faults(scn.data["process_faults"]),
                 {n: p.pid for n, p in procs.items()},
                 float(scn.data["lockstep"]["period_s"]),
-                lambda: recorder.acs_output_complete(_command_per_state(scn, recorder)),
+                lambda step: recorder.step_complete(step, _command_per_state(scn, recorder)),
             )
             status, crashed = _monitor(scn, procs, recorder, stop, progress, stream, wall0, injector)
         finally:

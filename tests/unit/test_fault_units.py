@@ -217,14 +217,20 @@ def test_the_injector_lands_faults_while_sim_node_holds_and_continues_it() -> No
             ]
         )
         pids = {"sim_node": sim.pid, "sensors_node": a.pid, "acs_node": b.pid}
-        inj = ProcessFaultInjector(faults, pids, 0.1, lambda: settled["now"])
+        asked: list[int] = []
+
+        def step_recorded(step: int) -> bool:
+            asked.append(step)
+            return settled["now"]
+
+        inj = ProcessFaultInjector(faults, pids, 0.1, step_recorded)
         inj.poll()
         assert inj.injected == [] and not is_stopped(sim.pid)  # sim_node running: nothing lands
         _hold(sim.pid)
         threading.Timer(0.2, lambda: settled.update(now=True)).start()
         t0 = time.monotonic()
         inj.poll()  # waits for the last step's outputs to be recorded, then lands the stall
-        assert time.monotonic() - t0 >= 0.15
+        assert time.monotonic() - t0 >= 0.15 and set(asked) == {10}  # the states before step 10
         assert _wait_state(a.pid, "T") and "sensors_node" in inj.stopped
         assert _wait_state(sim.pid, "S")  # sim_node continued
         time.sleep(0.35)
