@@ -29,13 +29,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         except LiveViewError as e:
             print(f"sil run: --foxglove: {e}", file=sys.stderr)
             return 2
-    from sil.out_folder import OutFolderError, make_out_folder
-
-    try:  # an --out that cannot be made is bad input: refused before anything starts
-        make_out_folder(args.out)
-    except OutFolderError as e:
-        print(f"sil run: {e}", file=sys.stderr)
-        return 2
+    from sil.out_folder import OutFolderError
     from sil.runner import EXIT_FAILED, run_scenario
 
     try:
@@ -48,7 +42,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             launched_monotonic=launched,
             foxglove_port=args.foxglove,
         )
-    except (FileExistsError, LiveViewError) as e:
+    except (FileExistsError, LiveViewError, OutFolderError) as e:  # bad input: refused before any node starts
         print(f"sil run: {e}", file=sys.stderr)
         return 2
     except OSError as e:  # a full disk, a file that cannot be written: what was opened is closed

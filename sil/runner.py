@@ -32,6 +32,7 @@ from sil.cpu_affinity import (
     pipelined_recorder_batch,
     reserve_chain_core,
 )
+from sil.out_folder import make_out_folder
 from sil.process_faults import ProcessFaultInjector, hold_steps, parse_process_faults
 from sil.scenario import Scenario
 
@@ -176,8 +177,7 @@ def run_scenario(
     `stream`: where the domain line and progress go; default: sys.stderr at the time of the call."""
     stream = sys.stderr if stream is None else stream
     ensure_localhost_discovery()
-    out = Path(out_dir).resolve()
-    out.mkdir(parents=True, exist_ok=True)
+    out = make_out_folder(out_dir)  # OutFolderError, naming the folder, if it cannot be made
     bag_path = out / "bag"
     if bag_path.exists():
         raise FileExistsError(f"{bag_path} already exists; choose an empty --out directory")
