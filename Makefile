@@ -38,7 +38,7 @@ test: setup lint
 
 # The whole-graph acceptance runs (tests/acceptance: MANEUVER 10 deg, NOMINAL i = 0 and 10 deg over one
 # orbit in the thesis and the realistic world, SAFE detumble Monte Carlo, the fault matrix of
-# scenarios/fault_*.yaml) and the Case 2 / Case 3 plant statistics (tests/plant), ~45 min on two
+# scenarios/fault_*.yaml) and the Case 2 / Case 3 plant statistics (tests/plant), 30-45 min on two
 # cores; the orbit-long ones start first.
 acceptance: setup
 	-$(BIN)/fastdds shm clean >/dev/null 2>&1
