@@ -8,6 +8,7 @@ LOCALHOST here, in the project's own code, before rclpy is initialised, and each
 from __future__ import annotations
 
 import contextlib
+import itertools
 import os
 import socket
 import sys
@@ -76,15 +77,11 @@ def child_environment(base: Mapping[str, str] | None = None) -> dict[str, str]:
 _BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-class _RotatingDomains:
-    """Domains to try: from a per-process pseudo-random one onwards, so a domain released a moment ago
-    (its processes may still be leaving) is not handed out again at once."""
-
-    _next = (os.getpid() * 7919 + int.from_bytes(os.urandom(2), "little")) % 100
-
-    def __call__(self) -> int:
-        _RotatingDomains._next = (_RotatingDomains._next + 1) % 100
-        return _RotatingDomains._next + 1
+# Domains in the order they are tried: from a per-process pseudo-random one onwards, shared by the
+# process's reservations, so a domain released a moment ago (its processes may still be leaving) is
+# not handed out again at once.
+_FIRST_DOMAIN = (os.getpid() * 7919 + int.from_bytes(os.urandom(2), "little")) % 100 + 1
+_DOMAINS = itertools.cycle([*range(_FIRST_DOMAIN, 101), *range(1, _FIRST_DOMAIN)])
 
 
 @contextlib.contextmanager
@@ -96,10 +93,9 @@ def reserve_domain() -> Iterator[int]:
     refused path) is swallowed and turns into "generator didn't stop after throw()"."""
     from domain_coordinator.impl import PORT_BASE
 
-    selector = _RotatingDomains()
     for _ in range(100):
         s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
-        domain = selector()
+        domain = next(_DOMAINS)
         try:
             s.bind(("127.0.0.1", PORT_BASE + domain))
         except OSError:

@@ -15,7 +15,6 @@ node has then finished that step), signals the node(s), and continues sim_node. 
 from __future__ import annotations
 
 import contextlib
-import math
 import os
 import signal
 import time
@@ -81,7 +80,7 @@ def parse_process_faults(entries: Any) -> list[ProcessFault]:
 
 def hold_step(t_s: float, period_s: float) -> int:
     """The step a fault at `t_s` lands before: the first k with t_k >= t."""
-    return math.ceil(round(t_s * 1e9) / simtime.period_ns(period_s))
+    return -(-round(t_s * 1e9) // simtime.period_ns(period_s))  # integer ceil, in ns as sim time is
 
 
 def hold_steps(faults: list[ProcessFault], period_s: float) -> list[int]:
@@ -144,7 +143,7 @@ class ProcessFaultInjector:
                     "entry": f.index,
                     "node": f.node,
                     "kind": f.kind,
-                    "sim_time_s": round(step * simtime.period_ns(self.period_s) * 1e-9, 9),
+                    "sim_time_s": round(simtime.to_seconds(step * simtime.period_ns(self.period_s)), 9),
                     "step": step,
                 }
                 | ({"wall_duration_s": f.duration_s} if f.kind == "stall" else {})

@@ -19,6 +19,10 @@ def test_live_reservations_never_share_a_domain_and_a_released_one_is_free() -> 
         assert len({a, b, c}) == 3 and all(1 <= d <= 100 for d in (a, b, c))
     with socket.socket() as s:
         s.bind(("127.0.0.1", PORT_BASE + a))  # released
+    with reserve_domain() as d:
+        pass
+    with reserve_domain() as e:  # free again, but not handed out at once: its processes may be leaving
+        assert e != d
 
 
 def test_domain_coordinator_and_ours_exclude_each_other() -> None:
