@@ -453,9 +453,11 @@ def _monitor(
             if sim_rc != 0:
                 return "sim_failed", f"sim_node {_exit_text(sim_rc)} (see logs/sim_node.log)"
             return recorder.sim_diagnostics.get("exit_status", f"sim_node exit {sim_rc}"), ""
-        # a process fault is injected while sim_node holds at its step: poll at 2 ms until the last one
-        # is in (each 50 ms here would be 50 ms of a stopped graph)
-        time.sleep(0.002 if injector is not None and injector.pending else 0.05)
+        # A process fault lands while sim_node holds at its step, so the 50 ms poll costs a hold at most
+        # 50 ms of wall time and never moves the step (polling at 2 ms until the last fault was in took
+        # 4-12 % of a core here for the whole run before it); while a stalled node waits for its
+        # SIGCONT, 2 ms keeps the stall's wall duration to within 2 ms.
+        time.sleep(0.002 if injector is not None and injector.stopped else 0.05)
 
 
 def _exit_text(rc: int) -> str:
